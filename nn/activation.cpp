@@ -1,0 +1,120 @@
+#include "nn/activation.h"
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "nn/parallel.h"
+
+namespace stickbot::nn {
+
+namespace {
+struct ActName { Act act; const char* name; double param; };
+constexpr ActName kActs[] = {
+    {Act::Identity, "identity", 0},   {Act::ReLU, "relu", 0},       {Act::LeakyReLU, "leaky_relu", 0.01},
+    {Act::ELU, "elu", 1.0},           {Act::Softplus, "softplus", 1.0}, {Act::Tanh, "tanh", 0},
+    {Act::Sigmoid, "sigmoid", 0},
+};
+
+// One kernel per activation over a column range; the switch runs once per range, not per element.
+template <class T, class X, class Y>
+void forward_block(Act a, T p, const X& x, Y&& y) {
+  switch (a) {
+    case Act::Identity: y = x; break;
+    case Act::ReLU: y = x.cwiseMax(T(0)); break;
+    case Act::LeakyReLU: y = (x.array() > T(0)).select(x, p * x); break;
+    case Act::ELU: y = (x.array() > T(0)).select(x.array(), p * (x.array().exp() - T(1))).matrix(); break;
+    case Act::Softplus:  // max(bx, 0) + log1p(exp(-|bx|)), divided by b
+      y = ((p * x.array()).max(T(0)) + (-(p * x.array()).abs()).exp().log1p()).matrix() / p;
+      break;
+    case Act::Tanh: y = x.array().tanh().matrix(); break;
+    case Act::Sigmoid: y = (T(1) / (T(1) + (-x.array()).exp())).matrix(); break;
+  }
+}
+
+template <class T, class X, class Y, class G, class D>
+void backward_block(Act a, T p, const X& x, const Y& y, const G& g, D&& dx) {
+  switch (a) {
+    case Act::Identity: dx = g; break;
+    case Act::ReLU: dx = (x.array() > T(0)).select(g, T(0)); break;
+    case Act::LeakyReLU: dx = (x.array() > T(0)).select(g, p * g); break;
+    case Act::ELU: dx = (x.array() > T(0)).select(g.array(), g.array() * (y.array() + p)).matrix(); break;
+    case Act::Softplus:  // d/dx = sigmoid(b x)
+      dx = (g.array() / (T(1) + (-p * x.array()).exp())).matrix();
+      break;
+    case Act::Tanh: dx = (g.array() * (T(1) - y.array().square())).matrix(); break;
+    case Act::Sigmoid: dx = (g.array() * y.array() * (T(1) - y.array())).matrix(); break;
+  }
+}
+}  // namespace
+
+std::string act_name(Act a) {
+  for (const auto& n : kActs) if (n.act == a) return n.name;
+  return "identity";
+}
+
+double act_default_param(Act a) {
+  for (const auto& n : kActs) if (n.act == a) return n.param;
+  return 0;
+}
+
+Act parse_act(const std::string& name) {
+  std::string valid;
+  for (const auto& n : kActs) {
+    if (name == n.name) return n.act;
+    valid += std::string(valid.empty() ? "" : ", ") + n.name;
+  }
+  throw std::invalid_argument("unknown activation '" + name + "' (valid: " + valid + ")");
+}
+
+template <class T>
+void act_forward(Act a, T p, const Mat<T>& x, Mat<T>& y) {
+  ensure_shape(y, x.rows(), x.cols());
+  parallel_columns(x.cols(), x.rows(), [&](Index c0, Index c1) {
+    forward_block(a, p, x.middleCols(c0, c1 - c0), y.middleCols(c0, c1 - c0));
+  });
+}
+
+template <class T>
+void act_backward(Act a, T p, const Mat<T>& x, const Mat<T>& y, const Mat<T>& g, Mat<T>& dx) {
+  ensure_shape(dx, g.rows(), g.cols());
+  parallel_columns(g.cols(), g.rows(), [&](Index c0, Index c1) {
+    const Index n = c1 - c0;
+    backward_block(a, p, x.middleCols(c0, n), y.middleCols(c0, n), g.middleCols(c0, n), dx.middleCols(c0, n));
+  });
+}
+
+template <class T>
+Activation<T>::Activation(Act kind, Index features, double param) : kind_(kind), n_(features), param_(param) {}
+
+template <class T>
+const Mat<T>& Activation<T>::forward(const Mat<T>& x, Mode) {
+  x_ = &x;
+  if (kind_ == Act::Identity) return x;
+  act_forward(kind_, T(param_), x, y_);
+  return y_;
+}
+
+template <class T>
+const Mat<T>& Activation<T>::backward(const Mat<T>& gy) {
+  if (kind_ == Act::Identity) return gy;
+  act_backward(kind_, T(param_), *x_, y_, gy, dx_);
+  return dx_;
+}
+
+template <class T>
+nlohmann::json Activation<T>::config() const {
+  nlohmann::json j = {{"type", act_name(kind_)}, {"features", n_}};
+  if (kind_ == Act::LeakyReLU) j["negative_slope"] = param_;
+  if (kind_ == Act::ELU) j["alpha"] = param_;
+  if (kind_ == Act::Softplus) j["beta"] = param_;
+  return j;
+}
+
+#define STICKBOT_ACT_INSTANTIATE(T)                                                          \
+  template void act_forward<T>(Act, T, const Mat<T>&, Mat<T>&);                              \
+  template void act_backward<T>(Act, T, const Mat<T>&, const Mat<T>&, const Mat<T>&, Mat<T>&); \
+  template class Activation<T>;
+STICKBOT_ACT_INSTANTIATE(float)
+STICKBOT_ACT_INSTANTIATE(double)
+
+}  // namespace stickbot::nn

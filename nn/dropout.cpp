@@ -1,0 +1,61 @@
+#include "nn/dropout.h"
+
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "nn/parallel.h"
+#include "nn/rng.h"
+
+namespace stickbot::nn {
+
+template <class T>
+Dropout<T>::Dropout(Index features, double p) : n_(features), p_(p) {
+  if (!(p >= 0 && p < 1)) throw std::invalid_argument("Dropout: p must be in [0, 1)");
+}
+
+template <class T>
+void Dropout<T>::collect(Collector<T>& c, const std::string& prefix) {
+  seed_ = c.stream_seed(prefix + "dropout");
+  random_step_ = c.random_step();
+}
+
+template <class T>
+const Mat<T>& Dropout<T>::forward(const Mat<T>& x, Mode mode) {
+  active_ = mode == Mode::Train && p_ > 0;
+  if (!active_) return x;
+  ensure_shape(mask_, x.rows(), x.cols());
+  ensure_shape(y_, x.rows(), x.cols());
+  // Keep an element when a 32-bit uniform integer is >= p * 2^32.
+  const uint64_t threshold = uint64_t(p_ * 4294967296.0);
+  const T keep_scale = T(1.0 / (1.0 - p_));
+  const uint64_t call_seed = splitmix64(seed_ + (random_step_ ? *random_step_ : 0));
+  const Index n = x.size();
+  T* m = mask_.data();
+  parallel_range(n, [&](Index i0, Index i1) {
+    for (Index i = i0; i < i1; i += 2) {  // one 64-bit draw gives two 32-bit uniforms
+      const uint64_t r = counter_u64(call_seed, uint64_t(i >> 1));
+      m[i] = (r & 0xffffffffu) >= threshold ? keep_scale : T(0);
+      if (i + 1 < i1) m[i + 1] = (r >> 32) >= threshold ? keep_scale : T(0);
+    }
+  });
+  y_.array() = x.array() * mask_.array();
+  return y_;
+}
+
+template <class T>
+const Mat<T>& Dropout<T>::backward(const Mat<T>& gy) {
+  if (!active_) return gy;
+  ensure_shape(dx_, gy.rows(), gy.cols());
+  dx_.array() = gy.array() * mask_.array();
+  return dx_;
+}
+
+template <class T>
+nlohmann::json Dropout<T>::config() const {
+  return {{"type", "dropout"}, {"features", n_}, {"p", p_}};
+}
+
+template class Dropout<float>;
+template class Dropout<double>;
+
+}  // namespace stickbot::nn

@@ -1,0 +1,60 @@
+// nn/sequential.h — containers.
+//
+// Sequential: y = f_n(...f_1(x)); children are named "0", "1", ... unless given a name, and
+// their parameters appear as "<child>.<param>" (PyTorch nn.Sequential naming).
+// Residual:   y = x + body(x); body must map features to the same features. Its parameters
+// appear under the body's own names ("blocks.0.<child>.weight").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "nn/module.h"
+
+namespace stickbot::nn {
+
+template <class T>
+class Sequential : public Module<T> {
+ public:
+  Sequential() = default;
+  Sequential& add(ModulePtr<T> m, std::string name = "");
+
+  const Mat<T>& forward(const Mat<T>& x, Mode mode) override;
+  const Mat<T>& backward(const Mat<T>& gy) override;
+  void collect(Collector<T>& c, const std::string& prefix) override;
+  Index in_features() const override;
+  Index out_features() const override;
+  nlohmann::json config() const override;
+  void set_steps(Index steps) override;
+  Index out_steps(Index in_steps) const override;
+  void set_needs_input_grad(bool needed) override;
+
+  size_t size() const { return children_.size(); }
+  Module<T>& child(size_t i) { return *children_[i]; }
+  const std::string& child_name(size_t i) const { return names_[i]; }
+
+ private:
+  std::vector<ModulePtr<T>> children_;
+  std::vector<std::string> names_;
+};
+
+template <class T>
+class Residual : public Module<T> {
+ public:
+  explicit Residual(ModulePtr<T> body);
+
+  const Mat<T>& forward(const Mat<T>& x, Mode mode) override;
+  const Mat<T>& backward(const Mat<T>& gy) override;
+  void collect(Collector<T>& c, const std::string& prefix) override;
+  Index in_features() const override { return body_->in_features(); }
+  Index out_features() const override { return body_->out_features(); }
+  nlohmann::json config() const override;
+  void set_steps(Index steps) override { body_->set_steps(steps); }
+  Module<T>& body() { return *body_; }
+
+ private:
+  ModulePtr<T> body_;
+  Mat<T> y_, dx_;
+};
+
+}  // namespace stickbot::nn
