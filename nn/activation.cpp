@@ -15,6 +15,8 @@ constexpr ActName kActs[] = {
     {Act::Sigmoid, "sigmoid", 0},
 };
 
+constexpr double kSoftplusThreshold = 20;  // PyTorch's default: linear above it
+
 // One kernel per activation over a column range; the switch runs once per range, not per element.
 template <class T, class X, class Y>
 void forward_block(Act a, T p, const X& x, Y&& y) {
@@ -23,8 +25,8 @@ void forward_block(Act a, T p, const X& x, Y&& y) {
     case Act::ReLU: y = x.cwiseMax(T(0)); break;
     case Act::LeakyReLU: y = (x.array() > T(0)).select(x, p * x); break;
     case Act::ELU: y = (x.array() > T(0)).select(x.array(), p * (x.array().exp() - T(1))).matrix(); break;
-    case Act::Softplus:  // max(bx, 0) + log1p(exp(-|bx|)), divided by b
-      y = ((p * x.array()).max(T(0)) + (-(p * x.array()).abs()).exp().log1p()).matrix() / p;
+    case Act::Softplus:  // PyTorch: bx > 20 ? x : log1p(exp(bx)) / b
+      y = (p * x.array() > T(kSoftplusThreshold)).select(x.array(), (p * x.array()).exp().log1p() / p).matrix();
       break;
     case Act::Tanh: y = x.array().tanh().matrix(); break;
     case Act::Sigmoid: y = (T(1) / (T(1) + (-x.array()).exp())).matrix(); break;
@@ -38,8 +40,8 @@ void backward_block(Act a, T p, const X& x, const Y& y, const G& g, D&& dx) {
     case Act::ReLU: dx = (x.array() > T(0)).select(g, T(0)); break;
     case Act::LeakyReLU: dx = (x.array() > T(0)).select(g, p * g); break;
     case Act::ELU: dx = (x.array() > T(0)).select(g.array(), g.array() * (y.array() + p)).matrix(); break;
-    case Act::Softplus:  // d/dx = sigmoid(b x)
-      dx = (g.array() / (T(1) + (-p * x.array()).exp())).matrix();
+    case Act::Softplus:  // d/dx = sigmoid(b x), exactly 1 past the threshold (as PyTorch)
+      dx = (p * x.array() > T(kSoftplusThreshold)).select(g.array(), g.array() / (T(1) + (-p * x.array()).exp())).matrix();
       break;
     case Act::Tanh: dx = (g.array() * (T(1) - y.array().square())).matrix(); break;
     case Act::Sigmoid: dx = (g.array() * y.array() * (T(1) - y.array())).matrix(); break;

@@ -3,7 +3,7 @@
 //   relu        max(0, x)
 //   leaky_relu  x > 0 ? x : slope * x              (slope = param, default 0.01)
 //   elu         x > 0 ? x : alpha * (e^x - 1)      (alpha = param, default 1)
-//   softplus    log(1 + e^(beta x)) / beta         (beta = param, default 1; computed stably)
+//   softplus    log(1 + e^(beta x)) / beta         (beta = param, default 1; x where beta x > 20)
 //   tanh, sigmoid, identity
 // Derivatives use the saved input or output; identity returns its input without a copy.
 #pragma once

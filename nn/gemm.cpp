@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -28,14 +29,48 @@ GemmBackend g_backend = initial_backend();
 int g_threads = 0;
 
 #ifdef STICKBOT_HAVE_BLAS
-inline void blas(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, float alpha,
-                 const float* A, int lda, const float* B, int ldb, float beta, float* C, int ldc) {
-  cblas_sgemm(CblasColMajor, ta, tb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
+inline void blas1(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, const float* A, int lda,
+                  const float* B, int ldb, float beta, float* C, int ldc) {
+  cblas_sgemm(CblasColMajor, ta, tb, m, n, k, 1.f, A, lda, B, ldb, beta, C, ldc);
 }
-inline void blas(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, double alpha,
-                 const double* A, int lda, const double* B, int ldb, double beta, double* C,
-                 int ldc) {
-  cblas_dgemm(CblasColMajor, ta, tb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
+inline void blas1(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, const double* A, int lda,
+                  const double* B, int ldb, double beta, double* C, int ldc) {
+  cblas_dgemm(CblasColMajor, ta, tb, m, n, k, 1.0, A, lda, B, ldb, beta, C, ldc);
+}
+
+// Below this many multiply-adds a GEMM runs on one thread: forking costs more than it saves.
+constexpr double kParallelGemmWork = 1 << 18;
+
+// One GEMM split into one slab per OpenMP thread, each a single-threaded BLAS call (OpenBLAS
+// runs single-threaded inside a parallel region). OpenBLAS's own threading allocates its job
+// table on every call; this does not allocate, and the split depends only on the thread
+// count, so results are reproducible. The larger of M and N is split, in multiples of 16
+// (a cache line of floats) so every slab runs the full-width kernel.
+template <class T>
+void blas(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, const T* A, int lda, const T* B, int ldb,
+          T beta, T* C, int ldc) {
+  static const bool single = (openblas_set_num_threads(1), true);  // we own the threading
+  (void)single;
+  const int nt = omp_get_max_threads();
+  if (nt <= 1 || omp_in_parallel() || double(m) * n * k < kParallelGemmWork) {
+    blas1(ta, tb, m, n, k, A, lda, B, ldb, beta, C, ldc);
+    return;
+  }
+  const bool split_rows = m >= n;
+  const int len = split_rows ? m : n;
+#pragma omp parallel num_threads(nt)
+  {
+    const int t = omp_get_thread_num(), p = omp_get_num_threads();
+    auto edge = [&](int i) { return i == p ? len : std::min(len, (len * i / p + 8) / 16 * 16); };
+    const int a = edge(t), b = edge(t + 1);
+    if (b > a) {
+      if (split_rows)  // rows a..b of op(A) and C
+        blas1(ta, tb, b - a, n, k, ta == CblasNoTrans ? A + a : A + size_t(a) * lda, lda, B, ldb, beta, C + a, ldc);
+      else  // columns a..b of op(B) and C
+        blas1(ta, tb, m, b - a, k, A, lda, tb == CblasNoTrans ? B + size_t(a) * ldb : B + a, ldb, beta,
+              C + size_t(a) * ldc, ldc);
+    }
+  }
 }
 #endif
 
@@ -58,7 +93,7 @@ void gemm_nn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta) {
   if (C.size() == 0) return;
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
-    blas(CblasNoTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.cols()), T(1), A.data(),
+    blas(CblasNoTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.cols()), A.data(),
          int(A.outerStride()), B.data(), int(B.outerStride()), beta, C.data(), int(C.outerStride()));
     return;
   }
@@ -72,7 +107,7 @@ void gemm_tn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta) {
   if (C.size() == 0) return;
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.rows() > 0) {
-    blas(CblasTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.rows()), T(1), A.data(),
+    blas(CblasTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.rows()), A.data(),
          int(A.outerStride()), B.data(), int(B.outerStride()), beta, C.data(), int(C.outerStride()));
     return;
   }
@@ -86,7 +121,7 @@ void gemm_nt(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta) {
   if (C.size() == 0) return;
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
-    blas(CblasNoTrans, CblasTrans, int(C.rows()), int(C.cols()), int(A.cols()), T(1), A.data(),
+    blas(CblasNoTrans, CblasTrans, int(C.rows()), int(C.cols()), int(A.cols()), A.data(),
          int(A.outerStride()), B.data(), int(B.outerStride()), beta, C.data(), int(C.outerStride()));
     return;
   }
@@ -131,7 +166,7 @@ void set_threads(int n) {
   omp_set_num_threads(n);
   Eigen::setNbThreads(n);
 #ifdef STICKBOT_HAVE_BLAS
-  openblas_set_num_threads(n);
+  openblas_set_num_threads(1);  // nn splits GEMMs over its own OpenMP threads (see blas())
 #endif
 }
 

@@ -1,0 +1,222 @@
+// Semantics of training pieces: BatchNorm running statistics, dropout masks, initialisers,
+// schedules, clipping and max-norm, early stopping, determinism across runs and thread counts,
+// and no heap allocation in forward/backward/step after the first batch.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "nn/batchnorm.h"
+#include "nn/builder.h"
+#include "nn/dropout.h"
+#include "nn/early_stopping.h"
+#include "nn/gemm.h"
+#include "nn/init.h"
+#include "nn/network.h"
+#include "nn/regularize.h"
+#include "nn/schedule.h"
+#include "nn/trainer.h"
+#include "tests/common/alloc_counter.h"
+#include "tests/nn/gradcheck.h"
+
+using namespace stickbot;
+using nlohmann::json;
+using nn::Index;
+
+namespace {
+json seq1(json layer) { return {{"type", "sequential"}, {"layers", json::array({layer})}}; }
+}  // namespace
+
+TEST(BatchNorm, RunningStatisticsFollowPyTorchMomentum) {
+  nn::Network<double> net(seq1({{"type", "batchnorm1d"}, {"features", 3}, {"momentum", 0.1}}));
+  const test::MatD x = test::random_mat(3, 10, 4, 2.0);
+  net.forward(x, nn::Mode::Train);
+  const nn::Vec<double> mean = x.rowwise().mean();
+  const nn::Vec<double> var_unbiased = (x.colwise() - mean).array().square().rowwise().sum() / 9.0;
+  const nn::Vec<double> rm = net.find_buffer("0.running_mean")->v(), rv = net.find_buffer("0.running_var")->v();
+  EXPECT_LE((rm - 0.1 * mean).norm(), 1e-12);
+  EXPECT_LE((rv - (0.9 * nn::Vec<double>::Ones(3) + 0.1 * var_unbiased)).norm(), 1e-12);
+  EXPECT_EQ(net.find_buffer("0.num_batches_tracked")->value[0], 1.0);
+  // Train output is normalised with the biased batch variance.
+  const test::MatD y = net.forward(x, nn::Mode::Train);
+  EXPECT_LE(y.rowwise().mean().norm(), 1e-12);
+  EXPECT_NEAR((y.array().square().rowwise().sum() / 10.0).mean(), 1.0, 1e-4);  // eps = 1e-5
+  // Eval uses the running statistics.
+  const test::MatD ye = net.forward(x, nn::Mode::Eval);
+  const nn::Vec<double> rm2 = net.find_buffer("0.running_mean")->v(), rv2 = net.find_buffer("0.running_var")->v();
+  const test::MatD want = ((x.colwise() - rm2).array().colwise() / (rv2.array() + 1e-5).sqrt()).matrix();
+  EXPECT_LE((ye - want).norm(), 1e-12);
+  EXPECT_THROW(net.forward(test::random_mat(3, 1, 1), nn::Mode::Train), std::invalid_argument);
+}
+
+TEST(Dropout, InvertedScalingAndEvalIdentity) {
+  nn::Network<float> net(seq1({{"type", "dropout"}, {"features", 64}, {"p", 0.3}}), 11);
+  const nn::Mat<float> x = nn::Mat<float>::Ones(64, 1000);
+  const nn::Mat<float> y = net.forward(x, nn::Mode::Train);
+  const double kept = (y.array() > 0).cast<double>().mean();
+  EXPECT_NEAR(kept, 0.7, 0.01);
+  EXPECT_NEAR(y.maxCoeff(), 1.0 / 0.7, 1e-6);
+  EXPECT_NEAR(y.mean(), 1.0, 0.02);  // expectation preserved
+  const nn::Mat<float>& ye = net.forward(x, nn::Mode::Eval);
+  EXPECT_EQ(&ye, &x);  // no copy in Eval
+  // Different passes draw different masks; replaying a pass replays its mask.
+  net.set_random_step(0);
+  const nn::Mat<float> a = net.forward(x, nn::Mode::Train);
+  const nn::Mat<float> b = net.forward(x, nn::Mode::Train);
+  net.set_random_step(0);
+  const nn::Mat<float> c = net.forward(x, nn::Mode::Train);
+  EXPECT_NE(a, b);
+  EXPECT_EQ(a, c);
+}
+
+TEST(Dropout, MaskIndependentOfThreadCount) {
+  const int saved = nn::threads();
+  nn::Network<float> net(seq1({{"type", "dropout"}, {"features", 512}, {"p", 0.5}}), 3);
+  const nn::Mat<float> x = nn::Mat<float>::Ones(512, 513);
+  nn::set_threads(1);
+  net.set_random_step(5);
+  const nn::Mat<float> one = net.forward(x, nn::Mode::Train);
+  nn::set_threads(2);
+  net.set_random_step(5);
+  const nn::Mat<float> two = net.forward(x, nn::Mode::Train);
+  nn::set_threads(saved);
+  EXPECT_EQ(one, two);
+}
+
+TEST(Init, KaimingAndXavierStatistics) {
+  nn::Param<double> p;
+  p.rows = 400; p.cols = 300; p.fan_in = 300; p.fan_out = 400;
+  nn::FlatBuffer<double> store(p.size());  // parameters live in 64-byte aligned flat buffers
+  p.value = store.data();
+  auto stdev = [&] { return std::sqrt(p.v().array().square().mean() - std::pow(p.v().mean(), 2)); };
+  nn::Rng rng(1);
+  p.init = nn::Init::KaimingNormal; nn::initialize(p, rng);
+  EXPECT_NEAR(stdev(), std::sqrt(2.0 / 300), 0.002);
+  p.init = nn::Init::XavierUniform; nn::initialize(p, rng);
+  EXPECT_NEAR(p.v().maxCoeff(), std::sqrt(6.0 / 700), 1e-3);
+  EXPECT_NEAR(stdev(), std::sqrt(2.0 / 700), 0.001);
+  p.init = nn::Init::TorchDefault; nn::initialize(p, rng);
+  EXPECT_LE(p.v().cwiseAbs().maxCoeff(), 1 / std::sqrt(300.0));
+  EXPECT_NEAR(stdev(), 1 / std::sqrt(300.0) / std::sqrt(3.0), 0.001);
+  EXPECT_THROW(nn::parse_init("he"), std::invalid_argument);
+}
+
+TEST(Schedule, Values) {
+  nn::Schedule s = nn::schedule_from_json({{"kind", "exponential"}, {"decay_steps", 100000}}, 1e-3);
+  EXPECT_DOUBLE_EQ(s.at(0), 1e-3);
+  EXPECT_NEAR(s.at(100000), 0.96e-3, 1e-15);
+  EXPECT_NEAR(s.at(50000), 1e-3 * std::sqrt(0.96), 1e-15);
+  s.staircase = true;
+  EXPECT_DOUBLE_EQ(s.at(99999), 1e-3);
+  nn::Schedule st = nn::schedule_from_json({{"kind", "step"}, {"step_size", 10}, {"gamma", 0.5}}, 1.0);
+  EXPECT_DOUBLE_EQ(st.at(9), 1.0);
+  EXPECT_DOUBLE_EQ(st.at(25), 0.25);
+  nn::Schedule c = nn::schedule_from_json({{"kind", "cosine"}, {"t0", 10}, {"t_mult", 2.0}, {"eta_min", 0.0}}, 1.0);
+  EXPECT_DOUBLE_EQ(c.at(0), 1.0);
+  EXPECT_NEAR(c.at(5), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(c.at(10), 1.0);      // restart, next period 20
+  EXPECT_NEAR(c.at(20), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(c.at(30), 1.0);
+  nn::Schedule w = nn::schedule_from_json({{"warmup", 4}}, 1.0);
+  EXPECT_DOUBLE_EQ(w.at(0), 0.25);
+  EXPECT_DOUBLE_EQ(w.at(4), 1.0);
+  EXPECT_THROW(nn::schedule_from_json({{"kind", "linear"}}, 1.0), std::invalid_argument);
+  EXPECT_THROW(nn::schedule_from_json({{"gama", 0.5}}, 1.0), std::invalid_argument);
+}
+
+TEST(Regularize, ClipGradNormAndMaxNorm) {
+  std::vector<double> g = {3, 4, 0, 0};
+  EXPECT_DOUBLE_EQ(nn::clip_grad_norm(g.data(), 4, 1.0), 5.0);
+  EXPECT_NEAR(std::hypot(g[0], g[1]), 1.0, 1e-6);
+  EXPECT_NEAR(g[0] / g[1], 0.75, 1e-12);
+  nn::Network<double> net(nn::martinez_architecture({6, 9, 16, 1, 0.0, true}), 2);
+  for (nn::Param<double>* p : net.param_list()) p->v() *= 10.0;
+  const nn::Vec<double> bias_before = net.find_param("input.linear.bias")->v();
+  nn::apply_max_norm(net.param_list(), 1.0);
+  for (const nn::Param<double>* p : net.param_list())
+    if (p->matrix) EXPECT_NEAR(p->W().norm(), 1.0, 1e-12) << p->name;
+  EXPECT_EQ(net.find_param("input.linear.bias")->v(), bias_before);  // vectors untouched
+  nn::apply_max_norm(net.param_list(), 0.1, true);
+  const auto W = net.find_param("output.weight")->W();
+  for (Index r = 0; r < W.rows(); ++r) EXPECT_LE(W.row(r).norm(), 0.1 + 1e-12);
+}
+
+TEST(EarlyStopping, PatienceAndNaN) {
+  nn::EarlyStopping es(2);
+  EXPECT_TRUE(es.update(1.0));
+  EXPECT_TRUE(es.update(0.5));
+  EXPECT_FALSE(es.update(std::nan("")));
+  EXPECT_FALSE(es.should_stop());
+  EXPECT_FALSE(es.update(0.6));
+  EXPECT_TRUE(es.should_stop());
+  EXPECT_DOUBLE_EQ(es.best(), 0.5);
+  nn::EarlyStopping mx(1, 0.0, nn::EarlyStopping::Goal::Max);
+  EXPECT_TRUE(mx.update(0.2));
+  EXPECT_TRUE(mx.update(0.3));
+  EXPECT_FALSE(mx.update(0.1));
+  EXPECT_TRUE(mx.should_stop());
+}
+
+namespace {
+// A few training steps of a small Martinez net; returns the final parameters.
+nn::Vec<float> train_run(int threads, uint64_t seed) {
+  const int saved = nn::threads();
+  nn::set_threads(threads);
+  nn::MartinezSpec s;
+  s.in = 34; s.out = 51; s.width = 256; s.blocks = 2; s.dropout = 0.5;
+  nn::Network<float> net(nn::martinez_architecture(s), seed);
+  nn::TrainConfig cfg;
+  cfg.max_norm = 1.0;
+  cfg.clip_grad_norm = 5.0;
+  nn::Trainer<float> tr(net, std::make_unique<nn::MSELoss<float>>(), cfg);
+  const nn::Mat<float> x = test::random_mat(34, 256, 1).cast<float>(), y = test::random_mat(51, 256, 2).cast<float>();
+  for (int i = 0; i < 5; ++i) tr.step(x, y);
+  nn::set_threads(saved);
+  return Eigen::Map<nn::Vec<float>>(net.params(), net.flat_size());
+}
+}  // namespace
+
+TEST(Determinism, SameSeedSameThreadsIsBitIdentical) {
+  EXPECT_EQ(train_run(2, 7), train_run(2, 7));
+  EXPECT_EQ(train_run(1, 7), train_run(1, 7));
+  EXPECT_NE(train_run(2, 7), train_run(2, 8));
+}
+
+TEST(Determinism, OneAndTwoThreadsAgree) {
+  const nn::Vec<float> a = train_run(1, 7), b = train_run(2, 7);
+  EXPECT_LE((a - b).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff(), 1e-5);
+}
+
+TEST(NoAllocation, ForwardBackwardStepAfterFirstBatch) {
+  if (!test::AllocCounter::available()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
+  // The product path is the OpenBLAS backend. Eigen's own GEMM (the fallback when stickbot is
+  // built without OpenBLAS) allocates its packing buffers in every large product.
+  if (nn::gemm_backend_name() == "eigen") GTEST_SKIP() << "built without OpenBLAS";
+  for (const nn::GemmBackend backend : {nn::GemmBackend::Blas}) {
+    const nn::GemmBackend saved = nn::gemm_backend();
+    nn::set_gemm_backend(backend);
+    nn::Network<float> net(nn::martinez_architecture({34, 51, 256, 2, 0.5, true}), 1);
+    nn::TrainConfig cfg;
+    cfg.max_norm = 1.0;
+    cfg.clip_grad_norm = 10.0;
+    nn::Trainer<float> tr(net, std::make_unique<nn::MPJPELoss<float>>(), cfg);
+    const nn::Mat<float> x = test::random_mat(34, 64, 1).cast<float>(), y = test::random_mat(51, 64, 2).cast<float>();
+    const nn::Mat<float> xe = test::random_mat(34, 300, 3).cast<float>();
+    tr.step(x, y);  // sizes the workspaces for this batch size
+    size_t n = 0;
+    {
+      test::AllocCounter c;
+      for (int i = 0; i < 3; ++i) tr.step(x, y);
+      n = c.count();
+    }
+    EXPECT_EQ(n, 0u) << "heap allocations in 3 training steps, gemm " << nn::gemm_backend_name();
+    net.forward(xe, nn::Mode::Eval);  // a new batch size: workspaces are resized once
+    {
+      test::AllocCounter c;
+      for (int i = 0; i < 3; ++i) net.forward(xe, nn::Mode::Eval);
+      n = c.count();
+    }
+    EXPECT_EQ(n, 0u) << "heap allocations in 3 inference passes, gemm " << nn::gemm_backend_name();
+    nn::set_gemm_backend(saved);
+  }
+}
