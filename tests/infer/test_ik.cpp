@@ -1,0 +1,286 @@
+// Box QP exactness, IK self-consistency (targets made by robot FK), hard limits, velocity
+// bounds, balance, and no allocation per frame.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "infer/ik/box_qp.h"
+#include "infer/ik/ik_solver.h"
+#include "infer/ik/support_polygon.h"
+#include "infer/kinematics/center_of_mass.h"
+#include "infer/kinematics/forward_kinematics.h"
+#include "infer/robot/urdf_loader.h"
+#include "tests/common/alloc_counter.h"
+#include "tests/common/paths.h"
+#include "tests/infer/test_robots.h"
+
+using namespace stickbot::infer;
+
+namespace {
+
+// Projected gradient descent to high precision: slow but obviously right.
+Eigen::VectorXd reference_box_qp(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lo,
+                                 const Eigen::VectorXd& hi) {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(g.size()).cwiseMax(lo).cwiseMin(hi);
+  const double L = H.operatorNorm();
+  for (int it = 0; it < 200000; ++it) x = (x - (H * x - g) / L).cwiseMax(lo).cwiseMin(hi);
+  return x;
+}
+
+Eigen::VectorXd random_q(const RobotModel& m, std::mt19937& rng, double shrink = 0.8) {
+  Eigen::VectorXd q(m.nq());
+  for (int i = 0; i < m.nq(); ++i) {
+    const Joint& j = m.joints[i];
+    const double mid = j.bounded ? 0.5 * (j.lower + j.upper) : 0, half = j.bounded ? 0.5 * (j.upper - j.lower) : 2;
+    std::uniform_real_distribution<double> u(mid - shrink * half, mid + shrink * half);
+    q[i] = u(rng);
+  }
+  return q;
+}
+
+// Position tasks on the given links (origins) with targets from FK of (base, q).
+IkTasks tasks_from_fk(const RobotModel& m, const std::vector<int>& links, const Pose& base, const Eigen::VectorXd& q) {
+  RobotData d(m);
+  forward_kinematics(m, d, base, q);
+  IkTasks t;
+  for (int l : links) {
+    PositionTask p;
+    p.name = m.links[l].name;
+    p.link = l;
+    p.local = Eigen::Vector3d(0.1, 0.05, -0.05);
+    p.target = d.link_pose[l].act(p.local);
+    t.positions.push_back(p);
+  }
+  t.posture = Eigen::VectorXd::Zero(m.nq());
+  t.posture_weight = Eigen::VectorXd::Zero(m.nq());
+  return t;
+}
+
+double max_task_error(const RobotModel& m, const IkTasks& t, const IkState& s) {
+  RobotData d(m);
+  forward_kinematics(m, d, s.base, s.q);
+  double e = 0;
+  for (const auto& p : t.positions) e = std::max(e, (d.link_pose[p.link].act(p.local) - p.target).norm());
+  return e;
+}
+
+void expect_within_limits(const RobotModel& m, const Eigen::VectorXd& q) {
+  for (int i = 0; i < m.nq(); ++i)
+    if (m.joints[i].bounded) {
+      EXPECT_GE(q[i], m.joints[i].lower) << m.joints[i].name;
+      EXPECT_LE(q[i], m.joints[i].upper) << m.joints[i].name;
+    }
+}
+
+std::vector<int> g1_task_links(const RobotModel& m) {
+  std::vector<int> l;
+  for (const char* n : {"pelvis", "torso_link", "left_shoulder_roll_link", "right_shoulder_roll_link", "left_elbow_link",
+                        "right_elbow_link", "left_wrist_yaw_link", "right_wrist_yaw_link", "left_hip_roll_link",
+                        "right_hip_roll_link", "left_knee_link", "right_knee_link", "left_ankle_roll_link",
+                        "right_ankle_roll_link", "head_link"})
+    l.push_back(m.require_link(n));
+  return l;
+}
+
+}  // namespace
+
+TEST(BoxQp, MatchesProjectedGradientOnRandomProblems) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int dim = 3 + trial % 8;
+    Eigen::MatrixXd A(dim + 2, dim);
+    for (int i = 0; i < A.size(); ++i) A.data()[i] = n(rng);
+    const Eigen::MatrixXd H = A.transpose() * A + 0.1 * Eigen::MatrixXd::Identity(dim, dim);
+    Eigen::VectorXd g(dim), lo(dim), hi(dim), x(dim);
+    for (int i = 0; i < dim; ++i) {
+      g[i] = 3 * n(rng);
+      lo[i] = -std::abs(n(rng)) * 0.5;
+      hi[i] = std::abs(n(rng)) * 0.5;
+    }
+    if (trial % 3 == 0) lo[0] = hi[0] = 0.2;  // a pinned variable
+    if (trial % 4 == 0) lo[1] = 0.1;          // 0 outside the box
+    BoxQp qp(dim);
+    ASSERT_GT(qp.solve(H, g, lo, hi, x), 0);
+    const Eigen::VectorXd want = reference_box_qp(H, g, lo, hi);
+    EXPECT_LT((x - want).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial;
+    EXPECT_TRUE(((x - lo).array() >= -1e-15).all() && ((hi - x).array() >= -1e-15).all());
+  }
+}
+
+TEST(SupportPolygon, HullMarginAndPull) {
+  SupportPolygon p;
+  for (auto v : {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1), Eigen::Vector2d(0, 1),
+                 Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(0.2, 0.9)})
+    p.add(v);
+  p.build();
+  EXPECT_EQ(p.size(), 4);
+  EXPECT_NEAR(p.margin({0.5, 0.5}), 0.5, 1e-12);
+  EXPECT_NEAR(p.margin({0.1, 0.5}), 0.1, 1e-12);
+  EXPECT_NEAR(p.margin({1.5, 0.5}), -0.5, 1e-12);
+  EXPECT_NEAR(p.margin({2, 2}), -std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(p.inscribed_radius(), 0.5, 1e-12);
+  const Eigen::Vector2d in = p.pull_inside({3, 0.5}, 0.1);
+  EXPECT_NEAR(p.margin(in), 0.1, 1e-9);
+}
+
+TEST(IkSolver, ToyReachesFkTargetsAndRespectsLimits) {
+  const RobotModel m = load_urdf_string(stickbot::test::kToyUrdf, "toy.urdf");
+  std::mt19937 rng(1);
+  IkSettings s;
+  s.max_iterations = 100;
+  s.enforce_velocity = false;
+  s.damping = 1e-9;  // exactness of the Gauss-Newton core (retargeting damps more)
+  s.step_tolerance = 1e-12;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = random_q(m, rng);
+    IkTasks t = tasks_from_fk(m, {4, 5, 7}, Pose{}, q);
+    IkSolver ik(m, s);
+    // a start 0.3 rad from the answer (far starts may end in another local minimum: IK is
+    // non-convex; retargeting always warm-starts from the previous frame)
+    std::uniform_real_distribution<double> u(-0.3, 0.3);
+    IkState st{Pose{}, q};
+    for (int i = 0; i < m.nq(); ++i) st.q[i] += u(rng);
+    ik.solve(t, st);
+    EXPECT_LT(max_task_error(m, t, st), 1e-6) << "trial " << trial << " q " << q.transpose() << " got " << st.q.transpose();
+    expect_within_limits(m, st.q);
+  }
+}
+
+TEST(IkSolver, UnreachableTargetStopsAtHardLimit) {
+  const RobotModel m = load_urdf_string(stickbot::test::kToyUrdf, "toy.urdf");
+  IkSettings s;
+  s.max_iterations = 50;
+  s.enforce_velocity = false;
+  IkSolver ik(m, s);
+  // the slide joint (prismatic, -0.1..0.2) pushed far beyond its upper limit
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nq());
+  q[2] = 1.0;
+  IkTasks t = tasks_from_fk(m, {m.require_link("d")}, Pose{}, q);
+  IkState st{Pose{}, Eigen::VectorXd::Zero(m.nq())};
+  ik.solve(t, st);
+  EXPECT_NEAR(st.q[2], 0.2, 1e-5);
+  expect_within_limits(m, st.q);
+}
+
+TEST(IkSolver, G1WholeBodyTracksFkTrajectoryWithinVelocityLimits) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  const RobotModel m = load_urdf_file(shared + "/robots/unitree_g1/g1_29dof_rev_1_0.urdf", {true});
+  const std::vector<int> links = g1_task_links(m);
+  std::mt19937 rng(2);
+  const Eigen::VectorXd qa = random_q(m, rng, 0.4), qb = random_q(m, rng, 0.4);
+  IkSettings s;
+  s.dt = 1.0 / 30;
+  IkSolver ik(m, s);
+  IkState st{Pose{}, qa};
+  st.base.p = Eigen::Vector3d(0, 0, 0.75);
+  Eigen::VectorXd prev = st.q;
+  double worst = 0;
+  const int frames = 60;
+  IkTasks t = tasks_from_fk(m, links, st.base, qa);
+  for (int f = 0; f < frames; ++f) {
+    const double a = 0.5 - 0.5 * std::cos(M_PI * f / (frames - 1));
+    const Eigen::VectorXd q = (1 - a) * qa + a * qb;
+    Pose base;
+    base.p = Eigen::Vector3d(0.2 * a, 0, 0.75 - 0.05 * a);
+    const IkTasks truth = tasks_from_fk(m, links, base, q);
+    for (size_t k = 0; k < t.positions.size(); ++k) t.positions[k].target = truth.positions[k].target;
+    ik.solve(t, st);
+    worst = std::max(worst, max_task_error(m, t, st));
+    expect_within_limits(m, st.q);
+    if (f > 0)
+      for (int i = 0; i < m.nq(); ++i)
+        ASSERT_LE(std::abs(st.q[i] - prev[i]), m.joints[i].velocity * s.dt + 1e-9) << m.joints[i].name;
+    prev = st.q;
+  }
+  EXPECT_LT(worst, 5e-3);  // warm-started, 4 GN steps per frame, exact targets
+}
+
+TEST(IkSolver, VelocityBoundClipsAJump) {
+  const RobotModel m = load_urdf_string(stickbot::test::kToyUrdf, "toy.urdf");
+  IkSettings s;
+  s.dt = 0.01;
+  s.max_iterations = 20;
+  IkSolver ik(m, s);
+  IkState st{Pose{}, Eigen::VectorXd::Zero(m.nq())};
+  IkTasks t = tasks_from_fk(m, {5}, Pose{}, st.q);
+  ik.solve(t, st);  // first frame: no velocity reference
+  Eigen::VectorXd q = st.q;
+  q[0] = 1.5;       // j1 wants +1.5 rad in one 10 ms frame; limit 3 rad/s * 0.95
+  t = tasks_from_fk(m, {5}, Pose{}, q);
+  const Eigen::VectorXd before = st.q;
+  ik.solve(t, st);
+  EXPECT_NEAR(std::abs(st.q[0] - before[0]), 0.95 * 3 * 0.01, 1e-6);
+}
+
+TEST(IkSolver, BalanceKeepsComOverTheFeet) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  const RobotModel m = load_urdf_file(shared + "/robots/unitree_g1/g1_29dof_rev_1_0.urdf", {true});
+  IkSettings s;
+  s.balance = true;
+  s.enforce_velocity = false;
+  s.max_iterations = 30;
+  IkSolver ik(m, s);
+  IkState st{Pose{}, Eigen::VectorXd::Zero(m.nq())};
+  st.base.p.z() = 0.793;  // feet on the floor at the zero pose (sole 0.035 below the ankle roll link)
+  IkTasks t = tasks_from_fk(m, {m.require_link("torso_link")}, st.base, st.q);
+  for (const char* foot : {"left_ankle_roll_link", "right_ankle_roll_link"}) {
+    ContactTask c;
+    c.name = foot;
+    c.link = m.require_link(foot);
+    c.sole_points = {{-0.05, 0.025, -0.035}, {-0.05, -0.025, -0.035}, {0.12, 0.03, -0.035}, {0.12, -0.03, -0.035}};
+    c.anchors.resize(4);
+    c.in_contact = true;
+    t.contacts.push_back(c);
+  }
+  t.floor_z = 0;
+  // ask the torso to lean 25 cm forward: without balance the CoM leaves the feet
+  t.positions[0].target += Eigen::Vector3d(0.25, 0, -0.05);
+  IkState free_state = st;
+  {
+    IkSettings s2 = s;
+    s2.balance = false;
+    IkSolver free_ik(m, s2);
+    IkTasks t2 = t;
+    free_ik.solve(t2, free_state);
+    RobotData d(m);
+    forward_kinematics(m, d, free_state.base, free_state.q);
+    center_of_mass(m, d);
+    SupportPolygon p;
+    free_ik.build_support(t2, p);
+    EXPECT_LT(p.margin(d.com.head<2>()), 0) << "the test needs a target that unbalances the robot";
+  }
+  const IkReport r = ik.solve(t, st);
+  EXPECT_TRUE(r.balance_active);
+  EXPECT_GE(r.com_margin, 0.0);
+  RobotData d(m);
+  forward_kinematics(m, d, st.base, st.q);
+  for (const ContactTask& c : t.contacts)
+    for (size_t k = 0; k < c.sole_points.size(); ++k)
+      EXPECT_LT((d.link_pose[c.link].act(c.sole_points[k]) - c.anchors[k]).norm(), 5e-3) << "foot slid";
+}
+
+TEST(IkSolver, SolveDoesNotAllocate) {
+  const RobotModel m = load_urdf_string(stickbot::test::kToyUrdf, "toy.urdf", {true});
+  IkSettings s;
+  s.balance = true;
+  IkSolver ik(m, s);
+  IkState st{Pose{}, Eigen::VectorXd::Zero(m.nq())};
+  IkTasks t = tasks_from_fk(m, {4, 5, 7}, st.base, st.q);
+  ContactTask c;
+  c.link = m.require_link("tip");
+  c.sole_points = {{0.05, 0.05, 0}, {-0.05, 0.05, 0}, {0.05, -0.05, 0}};
+  c.anchors.resize(3);
+  c.in_contact = true;
+  t.contacts.push_back(c);
+  t.directions.push_back({"dir", 5, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), 1.0, true});
+  ik.solve(t, st);
+  if (!stickbot::test::AllocCounter::available()) GTEST_SKIP() << "allocation counting unavailable (sanitizer)";
+  stickbot::test::AllocCounter counter;
+  for (int f = 0; f < 20; ++f) {
+    t.positions[0].target.x() += 0.001;
+    ik.solve(t, st);
+  }
+  EXPECT_EQ(counter.count(), 0u);
+}
