@@ -33,7 +33,9 @@ nn::Mat<float> random_matrix(nn::Index r, nn::Index c, uint64_t seed) {
 }
 
 void bench_lift(const BenchNnOptions& o) {
-  nn::Network<float> net(nn::martinez_architecture(), 0);
+  nn::MartinezSpec spec;
+  spec.max_norm = 0;  // the peer's network has no max-norm clip
+  nn::Network<float> net(nn::martinez_architecture(spec), 0);
   const int threads = nn::threads();
   const nlohmann::json extra = {{"params", net.num_params()}, {"gemm", nn::gemm_backend_name()}};
   {  // training: Adam, MSE, the same batch every step (as the peer does)

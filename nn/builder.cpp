@@ -64,12 +64,14 @@ ModulePtr<T> build(const json& j, Index in, const std::string& path) {
     return std::make_unique<Residual<T>>(std::move(body));
   }
   if (type == "linear") {
-    check_keys(j, path, {"in", "out", "bias", "init", "bias_init"});
+    check_keys(j, path, {"in", "out", "bias", "init", "bias_init", "max_norm"});
     const Index n_in = size_key(j, "in", in, path);
     if (!j.contains("out")) fail(path, "needs 'out'");
     const Index out = size_key(j, "out", -1, path);
+    const double max_norm = j.value("max_norm", 0.0);
+    if (max_norm < 0) fail(path, "'max_norm' must be >= 0 (0 = off)");
     return std::make_unique<Linear<T>>(n_in, out, j.value("bias", true), parse_init(j.value("init", "torch")),
-                                       parse_init(j.value("bias_init", "torch")));
+                                       parse_init(j.value("bias_init", "torch")), max_norm);
   }
   if (type == "batchnorm1d") {
     check_keys(j, path, {"features", "eps", "momentum", "affine"});
@@ -107,7 +109,8 @@ ModulePtr<T> build_module(const json& architecture, Index in_features) {
 json martinez_architecture(const MartinezSpec& s) {
   auto stage = [&](const std::string& suffix, Index in) {
     json layers = json::array();
-    layers.push_back({{"type", "linear"}, {"in", in}, {"out", s.width}, {"init", "kaiming_normal"}, {"name", "linear" + suffix}});
+    layers.push_back({{"type", "linear"}, {"in", in}, {"out", s.width}, {"init", "kaiming_normal"},
+                      {"max_norm", s.max_norm}, {"name", "linear" + suffix}});
     if (s.batchnorm) layers.push_back({{"type", "batchnorm1d"}, {"name", "bn" + suffix}});
     layers.push_back({{"type", "relu"}, {"name", "relu" + suffix}});
     if (s.dropout > 0) layers.push_back({{"type", "dropout"}, {"p", s.dropout}, {"name", "dropout" + suffix}});
@@ -122,7 +125,8 @@ json martinez_architecture(const MartinezSpec& s) {
   json layers = json::array();
   layers.push_back({{"type", "sequential"}, {"name", "input"}, {"layers", stage("", s.in)}});
   if (s.blocks > 0) layers.push_back({{"type", "sequential"}, {"name", "blocks"}, {"layers", blocks}});
-  layers.push_back({{"type", "linear"}, {"name", "output"}, {"out", s.out}, {"init", "kaiming_normal"}});
+  layers.push_back({{"type", "linear"}, {"name", "output"}, {"out", s.out}, {"init", "kaiming_normal"},
+                    {"max_norm", s.max_norm}});
   return {{"type", "sequential"}, {"layers", layers}};
 }
 

@@ -31,12 +31,16 @@ const Mat<T>& Dropout<T>::forward(const Mat<T>& x, Mode mode) {
   const uint64_t call_seed = splitmix64(seed_ + (random_step_ ? *random_step_ : 0));
   const Index n = x.size();
   T* m = mask_.data();
-  parallel_range(n, [&](Index i0, Index i1) {
-    for (Index i = i0; i < i1; i += 2) {  // one 64-bit draw gives two 32-bit uniforms
-      const uint64_t r = counter_u64(call_seed, uint64_t(i >> 1));
-      m[i] = (r & 0xffffffffu) >= threshold ? keep_scale : T(0);
-      if (i + 1 < i1) m[i + 1] = (r >> 32) >= threshold ? keep_scale : T(0);
+  parallel_range(n, [&](Index i0, Index i1) {  // chunks start at even indices
+    const Index pairs = (i1 - i0) / 2;
+    T* mm = m + i0;
+    const uint64_t j0 = uint64_t(i0 >> 1);
+    for (Index j = 0; j < pairs; ++j) {  // one 64-bit draw gives two 32-bit uniforms; vectorises
+      const uint64_t r = counter_u64(call_seed, j0 + uint64_t(j));
+      mm[2 * j] = keep_scale * T((r & 0xffffffffu) >= threshold);  // branch-free
+      mm[2 * j + 1] = keep_scale * T((r >> 32) >= threshold);
     }
+    if ((i1 - i0) & 1) m[i1 - 1] = (counter_u64(call_seed, uint64_t((i1 - 1) >> 1)) & 0xffffffffu) >= threshold ? keep_scale : T(0);
   });
   y_.array() = x.array() * mask_.array();
   return y_;

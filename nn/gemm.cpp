@@ -29,13 +29,13 @@ GemmBackend g_backend = initial_backend();
 int g_threads = 0;
 
 #ifdef STICKBOT_HAVE_BLAS
-inline void blas1(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, const float* A, int lda,
-                  const float* B, int ldb, float beta, float* C, int ldc) {
-  cblas_sgemm(CblasColMajor, ta, tb, m, n, k, 1.f, A, lda, B, ldb, beta, C, ldc);
+inline void blas1(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, float alpha, const float* A,
+                  int lda, const float* B, int ldb, float beta, float* C, int ldc) {
+  cblas_sgemm(CblasColMajor, ta, tb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
 }
-inline void blas1(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, const double* A, int lda,
-                  const double* B, int ldb, double beta, double* C, int ldc) {
-  cblas_dgemm(CblasColMajor, ta, tb, m, n, k, 1.0, A, lda, B, ldb, beta, C, ldc);
+inline void blas1(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, double alpha, const double* A,
+                  int lda, const double* B, int ldb, double beta, double* C, int ldc) {
+  cblas_dgemm(CblasColMajor, ta, tb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
 }
 
 // Below this many multiply-adds a GEMM runs on one thread: forking costs more than it saves.
@@ -47,13 +47,13 @@ constexpr double kParallelGemmWork = 1 << 18;
 // count, so results are reproducible. The larger of M and N is split, in multiples of 16
 // (a cache line of floats) so every slab runs the full-width kernel.
 template <class T>
-void blas(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, const T* A, int lda, const T* B, int ldb,
-          T beta, T* C, int ldc) {
+void blas(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, T alpha, const T* A, int lda, const T* B,
+          int ldb, T beta, T* C, int ldc) {
   static const bool single = (openblas_set_num_threads(1), true);  // we own the threading
   (void)single;
   const int nt = omp_get_max_threads();
   if (nt <= 1 || omp_in_parallel() || double(m) * n * k < kParallelGemmWork) {
-    blas1(ta, tb, m, n, k, A, lda, B, ldb, beta, C, ldc);
+    blas1(ta, tb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
     return;
   }
   const bool split_rows = m >= n;
@@ -65,9 +65,10 @@ void blas(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, const T* 
     const int a = edge(t), b = edge(t + 1);
     if (b > a) {
       if (split_rows)  // rows a..b of op(A) and C
-        blas1(ta, tb, b - a, n, k, ta == CblasNoTrans ? A + a : A + size_t(a) * lda, lda, B, ldb, beta, C + a, ldc);
+        blas1(ta, tb, b - a, n, k, alpha, ta == CblasNoTrans ? A + a : A + size_t(a) * lda, lda, B, ldb, beta,
+              C + a, ldc);
       else  // columns a..b of op(B) and C
-        blas1(ta, tb, m, b - a, k, A, lda, tb == CblasNoTrans ? B + size_t(a) * ldb : B + a, ldb, beta,
+        blas1(ta, tb, m, b - a, k, alpha, A, lda, tb == CblasNoTrans ? B + size_t(a) * ldb : B + a, ldb, beta,
               C + size_t(a) * ldc, ldc);
     }
   }
@@ -88,53 +89,53 @@ void eigen_assign(MRef<T>& C, const P& product, T beta) {
 }  // namespace
 
 template <class T>
-void gemm_nn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta) {
+void gemm_nn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.rows() && C.cols() == B.cols() && A.cols() == B.rows());
   if (C.size() == 0) return;
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
-    blas(CblasNoTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.cols()), A.data(),
+    blas(CblasNoTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.cols()), alpha, A.data(),
          int(A.outerStride()), B.data(), int(B.outerStride()), beta, C.data(), int(C.outerStride()));
     return;
   }
 #endif
-  eigen_assign(C, A * B, beta);
+  eigen_assign(C, alpha * A * B, beta);
 }
 
 template <class T>
-void gemm_tn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta) {
+void gemm_tn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.cols() && C.cols() == B.cols() && A.rows() == B.rows());
   if (C.size() == 0) return;
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.rows() > 0) {
-    blas(CblasTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.rows()), A.data(),
+    blas(CblasTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.rows()), alpha, A.data(),
          int(A.outerStride()), B.data(), int(B.outerStride()), beta, C.data(), int(C.outerStride()));
     return;
   }
 #endif
-  eigen_assign(C, A.transpose() * B, beta);
+  eigen_assign(C, alpha * A.transpose() * B, beta);
 }
 
 template <class T>
-void gemm_nt(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta) {
+void gemm_nt(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.rows() && C.cols() == B.rows() && A.cols() == B.cols());
   if (C.size() == 0) return;
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
-    blas(CblasNoTrans, CblasTrans, int(C.rows()), int(C.cols()), int(A.cols()), A.data(),
+    blas(CblasNoTrans, CblasTrans, int(C.rows()), int(C.cols()), int(A.cols()), alpha, A.data(),
          int(A.outerStride()), B.data(), int(B.outerStride()), beta, C.data(), int(C.outerStride()));
     return;
   }
 #endif
-  eigen_assign(C, A * B.transpose(), beta);
+  eigen_assign(C, alpha * A * B.transpose(), beta);
 }
 
-template void gemm_nn<float>(MRef<float>, const CRef<float>&, const CRef<float>&, float);
-template void gemm_nn<double>(MRef<double>, const CRef<double>&, const CRef<double>&, double);
-template void gemm_tn<float>(MRef<float>, const CRef<float>&, const CRef<float>&, float);
-template void gemm_tn<double>(MRef<double>, const CRef<double>&, const CRef<double>&, double);
-template void gemm_nt<float>(MRef<float>, const CRef<float>&, const CRef<float>&, float);
-template void gemm_nt<double>(MRef<double>, const CRef<double>&, const CRef<double>&, double);
+template void gemm_nn<float>(MRef<float>, const CRef<float>&, const CRef<float>&, float, float);
+template void gemm_nn<double>(MRef<double>, const CRef<double>&, const CRef<double>&, double, double);
+template void gemm_tn<float>(MRef<float>, const CRef<float>&, const CRef<float>&, float, float);
+template void gemm_tn<double>(MRef<double>, const CRef<double>&, const CRef<double>&, double, double);
+template void gemm_nt<float>(MRef<float>, const CRef<float>&, const CRef<float>&, float, float);
+template void gemm_nt<double>(MRef<double>, const CRef<double>&, const CRef<double>&, double, double);
 
 GemmBackend gemm_backend() { return g_backend; }
 

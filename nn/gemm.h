@@ -1,9 +1,9 @@
 // nn/gemm.h — the matrix products of every layer go through here, so there is one place that
 // decides how a GEMM runs (OpenBLAS when built with it, else Eigen) and one place to count them.
 //
-//   gemm_nn(C, A, B, beta):  C = A   * B   + beta * C
-//   gemm_tn(C, A, B, beta):  C = A^T * B   + beta * C
-//   gemm_nt(C, A, B, beta):  C = A   * B^T + beta * C
+//   gemm_nn(C, A, B, beta, alpha):  C = alpha * A   * B   + beta * C
+//   gemm_tn(C, A, B, beta, alpha):  C = alpha * A^T * B   + beta * C
+//   gemm_nt(C, A, B, beta, alpha):  C = alpha * A   * B^T + beta * C
 // C must already have the result's shape (the callers size their workspaces). A, B and C may be
 // Mats, Maps or column blocks with unit inner stride; none may alias C.
 //
@@ -23,11 +23,11 @@ template <class T>
 using MRef = Eigen::Ref<Mat<T>, 0, Eigen::OuterStride<>>;
 
 template <class T>
-void gemm_nn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta = T(0));
+void gemm_nn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta = T(0), T alpha = T(1));
 template <class T>
-void gemm_tn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta = T(0));
+void gemm_tn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta = T(0), T alpha = T(1));
 template <class T>
-void gemm_nt(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta = T(0));
+void gemm_nt(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta = T(0), T alpha = T(1));
 
 enum class GemmBackend { Eigen, Blas };
 // Blas when compiled with OpenBLAS unless STICKBOT_GEMM=eigen; can be switched at run time.

@@ -8,8 +8,8 @@
 namespace stickbot::nn {
 
 template <class T>
-Linear<T>::Linear(Index in, Index out, bool bias, Init weight_init, Init bias_init)
-    : in_(in), out_(out), has_bias_(bias) {
+Linear<T>::Linear(Index in, Index out, bool bias, Init weight_init, Init bias_init, double max_norm)
+    : in_(in), out_(out), has_bias_(bias), max_norm_(max_norm) {
   weight_.rows = out; weight_.cols = in; weight_.matrix = true;
   weight_.init = weight_init; weight_.fan_in = in; weight_.fan_out = out;
   bias_.rows = out; bias_.init = bias_init; bias_.fan_in = in; bias_.fan_out = out;
@@ -19,18 +19,32 @@ template <class T>
 void Linear<T>::collect(Collector<T>& c, const std::string& prefix) {
   c.param(prefix + "weight", weight_);
   if (has_bias_) c.param(prefix + "bias", bias_);
+  param_version_ = c.param_version();
 }
 
 template <class T>
-const Mat<T>& Linear<T>::forward(const Mat<T>& x, Mode) {
+T Linear<T>::weight_scale(Mode mode) {
+  if (max_norm_ <= 0) return T(1);
+  const uint64_t v = param_version_ ? *param_version_ : 0;
+  if (mode == Mode::Train || v != scale_version_ || !param_version_) {
+    norm_ = weight_.W().norm();
+    scale_ = norm_ > T(max_norm_) ? T(max_norm_) / norm_ : T(1);
+    scale_version_ = v;
+  }
+  return scale_;
+}
+
+template <class T>
+const Mat<T>& Linear<T>::forward(const Mat<T>& x, Mode mode) {
   eigen_assert(x.rows() == in_);
   x_ = &x;
   ensure_shape(y_, out_, x.cols());
+  const T s = weight_scale(mode);
   if (has_bias_) {
-    y_.colwise() = bias_.v();           // y = b, then y += W x in the same GEMM
-    gemm_nn<T>(y_, weight_.W(), x, T(1));
+    y_.colwise() = bias_.v();           // y = b, then y += s W x in the same GEMM
+    gemm_nn<T>(y_, weight_.W(), x, T(1), s);
   } else {
-    gemm_nn<T>(y_, weight_.W(), x);
+    gemm_nn<T>(y_, weight_.W(), x, T(0), s);
   }
   return y_;
 }
@@ -38,18 +52,25 @@ const Mat<T>& Linear<T>::forward(const Mat<T>& x, Mode) {
 template <class T>
 const Mat<T>& Linear<T>::backward(const Mat<T>& gy) {
   const Mat<T>& x = *x_;
-  gemm_nt<T>(weight_.dW(), gy, x);      // dW = gy x^T
+  gemm_nt<T>(weight_.dW(), gy, x);      // dW = G = gy x^T
+  const T s = scale_;                   // set by the forward pass
+  if (s < T(1)) {                       // through the clip: dW = s G - (c <G,W> / ||W||^3) W
+    auto dW = weight_.dW();
+    const auto W = weight_.W();
+    const T k = T(max_norm_) * dW.cwiseProduct(W).sum() / (norm_ * norm_ * norm_);
+    dW = s * dW - k * W;
+  }
   if (has_bias_) bias_.dv() = gy.rowwise().sum();
   if (!this->needs_input_grad_) return dx_;
   ensure_shape(dx_, in_, gy.cols());
-  gemm_tn<T>(dx_, weight_.W(), gy);     // dx = W^T gy
+  gemm_tn<T>(dx_, weight_.W(), gy, T(0), s);  // dx = s W^T gy
   return dx_;
 }
 
 template <class T>
 nlohmann::json Linear<T>::config() const {
   return {{"type", "linear"}, {"in", in_}, {"out", out_}, {"bias", has_bias_},
-          {"init", init_name(weight_.init)}, {"bias_init", init_name(bias_.init)}};
+          {"init", init_name(weight_.init)}, {"bias_init", init_name(bias_.init)}, {"max_norm", max_norm_}};
 }
 
 template class Linear<float>;

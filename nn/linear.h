@@ -4,6 +4,11 @@
 //   dW = gy x^T,  db = sum_n gy,  dx = W^T gy
 // Parameters "weight" (out x in, PyTorch layout in files) and "bias" (optional).
 // Default initialiser: PyTorch's (U(+-1/sqrt(in)) for both); configurable.
+//
+// max_norm c > 0 (Martinez et al. 2017, as their code does with tf.clip_by_norm in the graph):
+// the layer uses W_eff = s W with s = min(1, c / ||W||_F), and gradients flow through the clip:
+//   y = s W x + b,  dx = s W^T gy,  dW = s G - (c <G, W> / ||W||^3) W  when clipped (G = gy x^T).
+// (nn/regularize.h's apply_max_norm is the other convention: projecting W after each step.)
 #pragma once
 
 #include "nn/module.h"
@@ -14,7 +19,7 @@ template <class T>
 class Linear : public Module<T> {
  public:
   Linear(Index in, Index out, bool bias = true, Init weight_init = Init::TorchDefault,
-         Init bias_init = Init::TorchDefault);
+         Init bias_init = Init::TorchDefault, double max_norm = 0);
 
   const Mat<T>& forward(const Mat<T>& x, Mode mode) override;
   const Mat<T>& backward(const Mat<T>& gy) override;
@@ -28,9 +33,15 @@ class Linear : public Module<T> {
   bool has_bias() const { return has_bias_; }
 
  private:
+  T weight_scale(Mode mode);  // s above (1 without max_norm)
+
   Index in_, out_;
   bool has_bias_;
+  double max_norm_;
   Param<T> weight_, bias_;
+  const uint64_t* param_version_ = nullptr;
+  uint64_t scale_version_ = ~uint64_t(0);
+  T scale_ = T(1), norm_ = T(0);
   const Mat<T>* x_ = nullptr;
   Mat<T> y_, dx_;
 };

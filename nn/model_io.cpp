@@ -243,6 +243,7 @@ void load_state_dict(Network<T>& net, const std::string& path, const std::string
         read_tensor(d, b->value, b->size, 1, false, path + ": tensor '" + b->name + "'");
       }
     }
+    net.touch_params();
     if (strict)
       for (const std::string& n : names)
         if (!used.count(n))

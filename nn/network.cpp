@@ -49,7 +49,7 @@ Index padded(Index n) {
 
 template <class T>
 void Network<T>::bind() {
-  Collector<T> c(seed_, &random_step_);
+  Collector<T> c(seed_, &random_step_, &param_version_);
   root_->collect(c, "");
   param_list_ = c.params();
   buffer_list_ = c.buffers();
@@ -87,9 +87,10 @@ void Network<T>::reset(uint64_t seed) {
     initialize(*p, rng);
   }
   for (Buffer<T>* b : buffer_list_) b->v().setConstant(b->fill);
+  touch_params();
   // Dropout streams depend on the seed too.
   random_step_ = 0;
-  Collector<T> c(seed_, &random_step_);
+  Collector<T> c(seed_, &random_step_, &param_version_);
   root_->collect(c, "");
 }
 
@@ -105,6 +106,7 @@ const Mat<T>& Network<T>::forward(const Mat<T>& x, Mode mode, Index steps) {
     root_->set_steps(steps);
     steps_ = steps;
   }
+  if (mode == Mode::Train) touch_params();  // training changes weights between passes
   const Mat<T>& y = root_->forward(x, mode);
   if (mode == Mode::Train) ++random_step_;
   return y;

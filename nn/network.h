@@ -71,6 +71,9 @@ class Network {
   Buffer<T>* find_buffer(const std::string& name) const;
 
   void set_needs_input_grad(bool needed) { root_->set_needs_input_grad(needed); }
+  // Call after writing parameters directly (the optimizer, loading and reset do it): layers may
+  // cache values derived from weights between Eval passes.
+  void touch_params() { ++param_version_; }
   // Train-mode forward passes so far; random layers (dropout) key their draws on it.
   uint64_t random_step() const { return random_step_; }
   void set_random_step(uint64_t s) { random_step_ = s; }
@@ -86,6 +89,7 @@ class Network {
   Index num_params_ = 0;
   Index steps_ = -1;
   uint64_t random_step_ = 0;  // incremented after each Train-mode forward
+  uint64_t param_version_ = 0;
 };
 
 }  // namespace stickbot::nn

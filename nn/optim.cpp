@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "nn/parallel.h"
 
@@ -70,58 +71,97 @@ std::vector<std::pair<std::string, Vec<T>*>> Optimizer<T>::state() {
   return s;
 }
 
-template <class T>
-void Optimizer<T>::step(T* p, const T* g, double lr_d) {
-  ++t_;
-  const Index n = m_.size();
-  const T lr = T(lr_d), wd = T(cfg_.weight_decay);
-  const bool l2 = wd > 0 && cfg_.decay == DecayKind::L2;
-  const bool decoupled = wd > 0 && cfg_.decay == DecayKind::Decoupled;
-  const T* mask = decay_mask_.size() ? decay_mask_.data() : nullptr;
-  T* m = m_.data();
-  T* v = v_.size() ? v_.data() : nullptr;
-  T* vmax = vmax_.size() ? vmax_.data() : nullptr;
-  const T b1 = T(cfg_.beta1), b2 = T(cfg_.beta2), eps = T(cfg_.eps), mu = T(cfg_.momentum);
-  const T bc1 = T(1) - T(std::pow(cfg_.beta1, double(t_)));
-  const T bc2_sqrt = T(std::sqrt(1 - std::pow(cfg_.beta2, double(t_))));
-  const bool first = t_ == 1;
+namespace {
 
-  // Each branch is one pass over the buffer: memory traffic, not arithmetic, bounds it.
-  parallel_range(n, [&](Index i0, Index i1) {
-    if (kind_ == Kind::Adam) {
-      const T step_size = lr / bc1;
-      for (Index i = i0; i < i1; ++i) {
-        const T dm = mask ? mask[i] : T(1);
-        if (decoupled) p[i] *= T(1) - lr * wd * dm;
-        const T gi = l2 ? g[i] + wd * dm * p[i] : g[i];
-        m[i] = b1 * m[i] + (T(1) - b1) * gi;
-        v[i] = b2 * v[i] + (T(1) - b2) * gi * gi;
-        T vi = v[i];
-        if (vmax) { vmax[i] = std::max(vmax[i], vi); vi = vmax[i]; }
-        p[i] -= step_size * m[i] / (std::sqrt(vi) / bc2_sqrt + eps);
-      }
-    } else if (kind_ == Kind::AdaMax) {
-      const T step_size = lr / bc1;
-      for (Index i = i0; i < i1; ++i) {
-        const T dm = mask ? mask[i] : T(1);
-        if (decoupled) p[i] *= T(1) - lr * wd * dm;
-        const T gi = l2 ? g[i] + wd * dm * p[i] : g[i];
-        m[i] = b1 * m[i] + (T(1) - b1) * gi;
-        v[i] = std::max(b2 * v[i], std::abs(gi) + eps);
-        p[i] -= step_size * m[i] / v[i];
-      }
-    } else {  // sgd
-      for (Index i = i0; i < i1; ++i) {
-        const T dm = mask ? mask[i] : T(1);
-        if (decoupled) p[i] *= T(1) - lr * wd * dm;
-        T gi = l2 ? g[i] + wd * dm * p[i] : g[i];
-        if (mu != T(0)) {
-          m[i] = first ? gi : mu * m[i] + gi;  // PyTorch starts the buffer at the first gradient
-          gi = cfg_.nesterov ? gi + mu * m[i] : m[i];
-        }
-        p[i] -= lr * gi;
-      }
+// The update loops, one instantiation per combination of options so the inner loop has no
+// branches and vectorises. Weight decay: L2 adds wd * p to the gradient; decoupled shrinks p.
+struct StepArgs {
+  double lr, wd, b1, b2, eps, mu, bc1, bc2_sqrt;
+  bool first, nesterov;
+};
+
+template <class T, bool L2, bool Decoupled, bool Masked>
+inline T decayed_grad(T& p, T g, T lr, T wd, const T* mask, Index i) {
+  const T dm = Masked ? mask[i] : T(1);
+  if (Decoupled) p *= T(1) - lr * wd * dm;
+  return L2 ? g + wd * dm * p : g;
+}
+
+template <class T, bool L2, bool Decoupled, bool Masked, bool AMS>
+void adam(T* p, const T* g, T* m, T* v, T* vmax, const T* mask, Index i0, Index i1, const StepArgs& a) {
+  const T lr = T(a.lr), wd = T(a.wd), b1 = T(a.b1), b2 = T(a.b2), eps = T(a.eps);
+  const T step = lr / T(a.bc1), inv_bc2 = T(1) / T(a.bc2_sqrt);
+  for (Index i = i0; i < i1; ++i) {
+    const T gi = decayed_grad<T, L2, Decoupled, Masked>(p[i], g[i], lr, wd, mask, i);
+    m[i] = b1 * m[i] + (T(1) - b1) * gi;
+    v[i] = b2 * v[i] + (T(1) - b2) * gi * gi;
+    T vi = v[i];
+    if (AMS) { vmax[i] = std::max(vmax[i], vi); vi = vmax[i]; }
+    p[i] -= step * m[i] / (std::sqrt(vi) * inv_bc2 + eps);
+  }
+}
+
+template <class T, bool L2, bool Decoupled, bool Masked>
+void adamax(T* p, const T* g, T* m, T* u, const T* mask, Index i0, Index i1, const StepArgs& a) {
+  const T lr = T(a.lr), wd = T(a.wd), b1 = T(a.b1), b2 = T(a.b2), eps = T(a.eps), step = lr / T(a.bc1);
+  for (Index i = i0; i < i1; ++i) {
+    const T gi = decayed_grad<T, L2, Decoupled, Masked>(p[i], g[i], lr, wd, mask, i);
+    m[i] = b1 * m[i] + (T(1) - b1) * gi;
+    u[i] = std::max(b2 * u[i], std::abs(gi) + eps);
+    p[i] -= step * m[i] / u[i];
+  }
+}
+
+template <class T, bool L2, bool Decoupled, bool Masked>
+void sgd(T* p, const T* g, T* buf, const T* mask, Index i0, Index i1, const StepArgs& a) {
+  const T lr = T(a.lr), wd = T(a.wd), mu = T(a.mu);
+  for (Index i = i0; i < i1; ++i) {
+    T gi = decayed_grad<T, L2, Decoupled, Masked>(p[i], g[i], lr, wd, mask, i);
+    if (mu != T(0)) {
+      buf[i] = a.first ? gi : mu * buf[i] + gi;  // PyTorch starts the buffer at the first gradient
+      gi = a.nesterov ? gi + mu * buf[i] : buf[i];
     }
+    p[i] -= lr * gi;
+  }
+}
+
+// Runs fn<L2, Decoupled, Masked>() for the runtime flags.
+template <class F>
+void dispatch_decay(bool l2, bool decoupled, bool masked, F&& fn) {
+  if (!l2 && !decoupled) fn(std::false_type{}, std::false_type{}, std::false_type{});
+  else if (l2 && !masked) fn(std::true_type{}, std::false_type{}, std::false_type{});
+  else if (l2) fn(std::true_type{}, std::false_type{}, std::true_type{});
+  else if (!masked) fn(std::false_type{}, std::true_type{}, std::false_type{});
+  else fn(std::false_type{}, std::true_type{}, std::true_type{});
+}
+
+}  // namespace
+
+template <class T>
+void Optimizer<T>::step(T* p, const T* g, double lr) {
+  ++t_;
+  StepArgs a;
+  a.lr = lr; a.wd = cfg_.weight_decay; a.b1 = cfg_.beta1; a.b2 = cfg_.beta2; a.eps = cfg_.eps;
+  a.mu = cfg_.momentum; a.nesterov = cfg_.nesterov; a.first = t_ == 1;
+  a.bc1 = 1 - std::pow(cfg_.beta1, double(t_));
+  a.bc2_sqrt = std::sqrt(1 - std::pow(cfg_.beta2, double(t_)));
+  const bool l2 = a.wd > 0 && cfg_.decay == DecayKind::L2, decoupled = a.wd > 0 && cfg_.decay == DecayKind::Decoupled;
+  const T* mask = decay_mask_.size() ? decay_mask_.data() : nullptr;
+  T *m = m_.data(), *v = v_.size() ? v_.data() : nullptr, *vmax = vmax_.size() ? vmax_.data() : nullptr;
+  const Kind kind = kind_;
+  // One pass over the buffer, split over threads: memory traffic, not arithmetic, bounds it.
+  parallel_range(m_.size(), [&](Index i0, Index i1) {
+    dispatch_decay(l2, decoupled, mask != nullptr, [&](auto L2, auto Dec, auto Masked) {
+      constexpr bool kL2 = decltype(L2)::value, kDec = decltype(Dec)::value, kMasked = decltype(Masked)::value;
+      if (kind == Kind::Adam) {
+        if (vmax) adam<T, kL2, kDec, kMasked, true>(p, g, m, v, vmax, mask, i0, i1, a);
+        else adam<T, kL2, kDec, kMasked, false>(p, g, m, v, vmax, mask, i0, i1, a);
+      } else if (kind == Kind::AdaMax) {
+        adamax<T, kL2, kDec, kMasked>(p, g, m, v, mask, i0, i1, a);
+      } else {
+        sgd<T, kL2, kDec, kMasked>(p, g, m, mask, i0, i1, a);
+      }
+    });
   });
 }
 

@@ -67,7 +67,8 @@ struct Buffer {
 template <class T>
 class Collector {
  public:
-  Collector(uint64_t seed, const uint64_t* random_step) : seed_(seed), random_step_(random_step) {}
+  Collector(uint64_t seed, const uint64_t* random_step, const uint64_t* param_version)
+      : seed_(seed), random_step_(random_step), param_version_(param_version) {}
 
   void param(const std::string& full_name, Param<T>& p) {
     p.name = full_name;
@@ -84,6 +85,9 @@ class Collector {
   // a gradient check can replay a pass (Network::set_random_step) and a resumed run continues
   // the same random sequence.
   const uint64_t* random_step() const { return random_step_; }
+  // Changes whenever the parameters may have changed (Network::touch_params): layers may cache
+  // values derived from their weights in Eval mode while it stays the same.
+  const uint64_t* param_version() const { return param_version_; }
 
   const std::vector<Param<T>*>& params() const { return params_; }
   const std::vector<Buffer<T>*>& buffers() const { return buffers_; }
@@ -91,6 +95,7 @@ class Collector {
  private:
   uint64_t seed_;
   const uint64_t* random_step_;
+  const uint64_t* param_version_;
   std::vector<Param<T>*> params_;
   std::vector<Buffer<T>*> buffers_;
 };

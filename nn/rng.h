@@ -20,7 +20,8 @@ inline uint64_t splitmix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-inline uint64_t counter_u64(uint64_t seed, uint64_t i) { return splitmix64(seed ^ splitmix64(i)); }
+// The i-th output of the SplitMix64 stream started at `seed` (one mixing round per value).
+inline uint64_t counter_u64(uint64_t seed, uint64_t i) { return splitmix64(seed + i * 0x9e3779b97f4a7c15ULL); }
 
 inline uint64_t hash_string(std::string_view s) {
   uint64_t h = 1469598103934665603ULL;  // FNV-1a

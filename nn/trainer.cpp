@@ -27,6 +27,7 @@ T Trainer<T>::step(const Mat<T>& x, const Mat<T>& y, Index steps, const Vec<T>* 
   if (cfg_.clip_grad_norm > 0) last_grad_norm_ = clip_grad_norm(net_.grads(), net_.flat_size(), cfg_.clip_grad_norm);
   opt_.step(net_.params(), net_.grads(), cfg_.schedule.at(opt_.steps()));
   if (cfg_.max_norm > 0) apply_max_norm(net_.param_list(), cfg_.max_norm, cfg_.max_norm_per_row);
+  net_.touch_params();
   return l;
 }
 

@@ -49,6 +49,7 @@ inline GradCheckResult grad_check(nn::Network<double>& net, const MatD& x, nn::M
   const MatD y0 = net.forward(x, mode, steps);
   const MatD R = random_mat(y0.rows(), y0.cols(), 99);
   auto loss = [&](const MatD& xin) {
+    net.touch_params();          // parameters are perturbed in place
     net.set_random_step(rstep);  // the same dropout masks on every pass
     return (R.array() * net.forward(xin, mode, steps).array()).sum();
   };

@@ -46,6 +46,10 @@ class LayerGrad : public ::testing::TestWithParam<Index> {};
 TEST_P(LayerGrad, Linear) {
   check(seq({{{"type", "linear"}, {"in", 5}, {"out", 4}}}), 5, GetParam(), Mode::Train, "linear");
   check(seq({{{"type", "linear"}, {"in", 5}, {"out", 4}, {"bias", false}}}), 5, GetParam(), Mode::Train, "linear nobias");
+  // In-graph max-norm: clipping active (||W|| ~ 1.15 > 0.5) and inactive.
+  check(seq({{{"type", "linear"}, {"in", 5}, {"out", 4}, {"max_norm", 0.5}}}), 5, GetParam(), Mode::Train, "max_norm on");
+  check(seq({{{"type", "linear"}, {"in", 5}, {"out", 4}, {"max_norm", 0.5}}}), 5, GetParam(), Mode::Eval, "max_norm eval");
+  check(seq({{{"type", "linear"}, {"in", 5}, {"out", 4}, {"max_norm", 10.0}}}), 5, GetParam(), Mode::Train, "max_norm off");
 }
 
 TEST_P(LayerGrad, BatchNormEval) {

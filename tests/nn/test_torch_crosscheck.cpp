@@ -23,7 +23,7 @@ const std::string kFixture = test::fixture("torch_ff.h5");
 
 nn::MartinezSpec fixture_spec() {
   nn::MartinezSpec s;
-  s.in = 6; s.out = 5; s.width = 8; s.blocks = 1; s.dropout = 0;
+  s.in = 6; s.out = 5; s.width = 8; s.blocks = 1; s.dropout = 0; s.max_norm = 0;
   return s;
 }
 
