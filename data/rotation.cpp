@@ -62,7 +62,7 @@ Eigen::Vector3d euler_from_matrix(const Eigen::Matrix3d& R, const int axes[3], c
 
 double twist_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis) {
   const double p = q.vec().dot(axis);
-  if (std::abs(p) < 1e-300 && std::abs(q.w()) < 1e-300) return 0;  // swing of exactly pi: twist undefined
+  if (p * p + q.w() * q.w() < 1e-20) return 0;  // a swing of (nearly) pi: the twist is undefined
   return wrap_angle(2 * std::atan2(p, q.w()));
 }
 
