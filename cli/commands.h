@@ -13,5 +13,6 @@ namespace stickbot::cli {
 void add_version_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
+void add_data_command(CLI::App& app);
 
 }  // namespace stickbot::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   stickbot::cli::add_version_command(app);
   stickbot::cli::add_bench_command(app);
   stickbot::cli::add_demo_command(app);
+  stickbot::cli::add_data_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
