@@ -69,20 +69,30 @@ Act parse_act(const std::string& name) {
 }
 
 template <class T>
-void act_forward(Act a, T p, const Mat<T>& x, Mat<T>& y) {
-  ensure_shape(y, x.rows(), x.cols());
+void act_forward_into(Act a, T p, const ActIn<T>& x, ActOut<T> y) {
   parallel_columns(x.cols(), x.rows(), [&](Index c0, Index c1) {
     forward_block(a, p, x.middleCols(c0, c1 - c0), y.middleCols(c0, c1 - c0));
   });
 }
 
 template <class T>
-void act_backward(Act a, T p, const Mat<T>& x, const Mat<T>& y, const Mat<T>& g, Mat<T>& dx) {
-  ensure_shape(dx, g.rows(), g.cols());
+void act_forward(Act a, T p, const Mat<T>& x, Mat<T>& y) {
+  ensure_shape(y, x.rows(), x.cols());
+  act_forward_into<T>(a, p, x, y);
+}
+
+template <class T>
+void act_backward_into(Act a, T p, const ActIn<T>& x, const ActIn<T>& y, const ActIn<T>& g, ActOut<T> dx) {
   parallel_columns(g.cols(), g.rows(), [&](Index c0, Index c1) {
     const Index n = c1 - c0;
     backward_block(a, p, x.middleCols(c0, n), y.middleCols(c0, n), g.middleCols(c0, n), dx.middleCols(c0, n));
   });
+}
+
+template <class T>
+void act_backward(Act a, T p, const Mat<T>& x, const Mat<T>& y, const Mat<T>& g, Mat<T>& dx) {
+  ensure_shape(dx, g.rows(), g.cols());
+  act_backward_into<T>(a, p, x, y, g, dx);
 }
 
 template <class T>
@@ -112,9 +122,11 @@ nlohmann::json Activation<T>::config() const {
   return j;
 }
 
-#define STICKBOT_ACT_INSTANTIATE(T)                                                          \
-  template void act_forward<T>(Act, T, const Mat<T>&, Mat<T>&);                              \
-  template void act_backward<T>(Act, T, const Mat<T>&, const Mat<T>&, const Mat<T>&, Mat<T>&); \
+#define STICKBOT_ACT_INSTANTIATE(T)                                                                       \
+  template void act_forward<T>(Act, T, const Mat<T>&, Mat<T>&);                                           \
+  template void act_forward_into<T>(Act, T, const ActIn<T>&, ActOut<T>);                                  \
+  template void act_backward<T>(Act, T, const Mat<T>&, const Mat<T>&, const Mat<T>&, Mat<T>&);              \
+  template void act_backward_into<T>(Act, T, const ActIn<T>&, const ActIn<T>&, const ActIn<T>&, ActOut<T>); \
   template class Activation<T>;
 STICKBOT_ACT_INSTANTIATE(float)
 STICKBOT_ACT_INSTANTIATE(double)

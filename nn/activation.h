@@ -20,12 +20,22 @@ std::string act_name(Act a);
 Act parse_act(const std::string& name);  // throws std::invalid_argument listing valid names
 double act_default_param(Act a);
 
-// y = act(x) elementwise into y (any shape); the same kernels serve recurrent cells.
+template <class T>
+using ActIn = Eigen::Ref<const Mat<T>, 0, Eigen::OuterStride<>>;
+template <class T>
+using ActOut = Eigen::Ref<Mat<T>, 0, Eigen::OuterStride<>>;
+
+// y = act(x) elementwise (y resized to x's shape); the same kernels serve recurrent cells,
+// whose per-time-step blocks are strided views (act_forward_into, y already shaped; y may be x).
 template <class T>
 void act_forward(Act a, T param, const Mat<T>& x, Mat<T>& y);
-// dx = gy * act'(x), given x and y = act(x).
+template <class T>
+void act_forward_into(Act a, T param, const ActIn<T>& x, ActOut<T> y);
+// dx = gy * act'(x), given x and y = act(x). dx may be gy.
 template <class T>
 void act_backward(Act a, T param, const Mat<T>& x, const Mat<T>& y, const Mat<T>& gy, Mat<T>& dx);
+template <class T>
+void act_backward_into(Act a, T param, const ActIn<T>& x, const ActIn<T>& y, const ActIn<T>& gy, ActOut<T> dx);
 
 template <class T>
 class Activation : public Module<T> {

@@ -8,6 +8,7 @@
 #include "nn/dropout.h"
 #include "nn/init.h"
 #include "nn/linear.h"
+#include "nn/recurrent.h"
 #include "nn/sequential.h"
 
 namespace stickbot::nn {
@@ -73,6 +74,34 @@ ModulePtr<T> build(const json& j, Index in, const std::string& path) {
     return std::make_unique<Linear<T>>(n_in, out, j.value("bias", true), parse_init(j.value("init", "torch")),
                                        parse_init(j.value("bias_init", "torch")), max_norm);
   }
+  if (type == "rnn" || type == "lstm" || type == "gru") {
+    check_keys(j, path, {"in", "hidden", "layers", "nonlinearity", "bias", "return", "dropout", "truncate"});
+    RecurrentSpec r;
+    r.kind = parse_rnn_kind(type);
+    r.in = size_key(j, "in", in, path);
+    if (!j.contains("hidden")) fail(path, "needs 'hidden'");
+    r.hidden = size_key(j, "hidden", -1, path);
+    r.layers = j.contains("layers") ? size_key(j, "layers", -1, path) : 1;
+    if (j.contains("nonlinearity")) {
+      if (r.kind != RnnKind::RNN) fail(path, "'nonlinearity' is for type 'rnn' only");
+      r.act = parse_act(j.at("nonlinearity").get<std::string>());
+    }
+    const std::string bias = j.value("bias", "double");
+    if (bias == "double") r.bias = RnnBias::Double;
+    else if (bias == "single") r.bias = RnnBias::Single;
+    else if (bias == "none") r.bias = RnnBias::None;
+    else fail(path, "'bias' must be double (PyTorch: b_ih and b_hh), single (Keras) or none");
+    const std::string ret = j.value("return", "sequence");
+    if (ret != "sequence" && ret != "last") fail(path, "'return' must be 'sequence' or 'last'");
+    r.output = ret == "last" ? RnnOutput::Last : RnnOutput::Sequence;
+    r.dropout = j.value("dropout", 0.0);
+    r.truncate = j.value("truncate", Index(0));
+    try {
+      return std::make_unique<Recurrent<T>>(r);
+    } catch (const std::invalid_argument& e) {
+      fail(path, e.what());
+    }
+  }
   if (type == "batchnorm1d") {
     check_keys(j, path, {"features", "eps", "momentum", "affine"});
     return std::make_unique<BatchNorm1d<T>>(size_key(j, "features", in, path), j.value("eps", 1e-5),
@@ -84,8 +113,8 @@ ModulePtr<T> build(const json& j, Index in, const std::string& path) {
   }
   Act a;
   try { a = parse_act(type); } catch (const std::invalid_argument&) {
-    fail(path, "unknown type '" + type + "' (valid: sequential, residual, linear, batchnorm1d, dropout, relu, "
-               "leaky_relu, elu, softplus, tanh, sigmoid, identity)");
+    fail(path, "unknown type '" + type + "' (valid: sequential, residual, linear, batchnorm1d, dropout, rnn, lstm, "
+               "gru, relu, leaky_relu, elu, softplus, tanh, sigmoid, identity)");
   }
   check_keys(j, path, {"features", "negative_slope", "alpha", "beta"});
   double param = act_default_param(a);

@@ -8,6 +8,9 @@
 //   {"type":"relu"} {"type":"leaky_relu","negative_slope":0.01} {"type":"elu","alpha":1}
 //   {"type":"softplus","beta":1} {"type":"tanh"} {"type":"sigmoid"} {"type":"identity"}
 //   {"type":"residual","body":{...}}
+//   {"type":"rnn"|"lstm"|"gru","in":72,"hidden":64,"layers":1,"nonlinearity":"softplus" (rnn),
+//    "bias":"double"|"single"|"none","return":"sequence"|"last","dropout":0,"truncate":0}
+//    (nn/recurrent.h)
 // Inside a sequential, "in" / "features" may be omitted: they follow the previous layer's
 // output. The outermost layer needs "in" (or pass in_features). Errors (unknown type or key,
 // missing size, mismatched sizes) throw std::invalid_argument naming the JSON path.

@@ -10,6 +10,11 @@
 
 namespace stickbot::nn {
 
+// Fills `mask` (already shaped) with 0 or 1/(1-p), keeping each element with probability 1-p,
+// from the counter-based stream `call_seed`. Shared by Dropout and the recurrent layers.
+template <class T>
+void dropout_mask(Mat<T>& mask, double p, uint64_t call_seed);
+
 template <class T>
 class Dropout : public Module<T> {
  public:

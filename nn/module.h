@@ -10,6 +10,10 @@
 //                     and returns dL/dx, valid until the next backward. Must follow a forward.
 //   collect(c, pre)   registers parameters and buffers under the dotted prefix `pre`.
 //   config()          the architecture as JSON; nn/builder.h rebuilds the module from it.
+//   step(x_t)         streaming inference, one time step: x_t is in_features x B (one column
+//                     per stream). Recurrent layers carry their state across calls until
+//                     reset_state(); feed-forward layers are the Eval forward. After one call of
+//                     a given B, step does not allocate.
 // Workspaces are sized on the first batch of a given size and reused: after that, forward and
 // backward do not allocate on the heap.
 #pragma once
@@ -40,6 +44,9 @@ class Module {
   // pass it on. out_steps() tells what a layer leaves (many-to-one layers return 1).
   virtual void set_steps(Index steps) {}
   virtual Index out_steps(Index in_steps) const { return in_steps; }
+
+  virtual const Mat<T>& step(const Mat<T>& x_t) { return forward(x_t, Mode::Eval); }
+  virtual void reset_state() {}
 
   // The first layer's input gradient is never used; skipping it saves a GEMM per step.
   virtual void set_needs_input_grad(bool needed) { needs_input_grad_ = needed; }

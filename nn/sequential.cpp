@@ -33,6 +33,18 @@ const Mat<T>& Sequential<T>::backward(const Mat<T>& gy) {
 }
 
 template <class T>
+const Mat<T>& Sequential<T>::step(const Mat<T>& x_t) {
+  const Mat<T>* h = &x_t;
+  for (auto& c : children_) h = &c->step(*h);
+  return *h;
+}
+
+template <class T>
+void Sequential<T>::reset_state() {
+  for (auto& c : children_) c->reset_state();
+}
+
+template <class T>
 void Sequential<T>::collect(Collector<T>& c, const std::string& prefix) {
   for (size_t i = 0; i < children_.size(); ++i) children_[i]->collect(c, prefix + names_[i] + ".");
 }
@@ -87,6 +99,14 @@ const Mat<T>& Residual<T>::forward(const Mat<T>& x, Mode mode) {
   parallel_columns(x.cols(), x.rows(), [&](Index c0, Index c1) {
     y_.middleCols(c0, c1 - c0) = x.middleCols(c0, c1 - c0) + f.middleCols(c0, c1 - c0);
   });
+  return y_;
+}
+
+template <class T>
+const Mat<T>& Residual<T>::step(const Mat<T>& x_t) {
+  const Mat<T>& f = body_->step(x_t);
+  ensure_shape(y_, x_t.rows(), x_t.cols());
+  y_ = x_t + f;
   return y_;
 }
 

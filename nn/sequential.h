@@ -28,6 +28,8 @@ class Sequential : public Module<T> {
   void set_steps(Index steps) override;
   Index out_steps(Index in_steps) const override;
   void set_needs_input_grad(bool needed) override;
+  const Mat<T>& step(const Mat<T>& x_t) override;
+  void reset_state() override;
 
   size_t size() const { return children_.size(); }
   Module<T>& child(size_t i) { return *children_[i]; }
@@ -50,6 +52,8 @@ class Residual : public Module<T> {
   Index out_features() const override { return body_->out_features(); }
   nlohmann::json config() const override;
   void set_steps(Index steps) override { body_->set_steps(steps); }
+  const Mat<T>& step(const Mat<T>& x_t) override;
+  void reset_state() override { body_->reset_state(); }
   Module<T>& body() { return *body_; }
 
  private:

@@ -1,0 +1,46 @@
+// Elman RNN cell of nn/recurrent.h:  h_t = act(W_ih x_t + b + W_hh h_{t-1}).
+#include "nn/gemm.h"
+#include "nn/recurrent.h"
+
+namespace stickbot::nn {
+
+template <class T>
+void Recurrent<T>::rnn_forward(Layer& L, Work& w) {
+  const T p = T(act_default_param(s_.act));
+  for (Index t = 0; t < w.steps; ++t) {
+    auto pre = step_cols(w.pre, t, w.steps);
+    if (t > 0) gemm_nn<T>(pre, L.w_hh.W(), step_cols(w.h, t - 1, w.steps), T(1));  // + W_hh h_{t-1}
+    else if (w.h0) gemm_nn<T>(pre, L.w_hh.W(), *w.h0, T(1));
+    act_forward_into<T>(s_.act, p, pre, step_cols(w.h, t, w.steps));
+  }
+}
+
+template <class T>
+void Recurrent<T>::rnn_backward(Layer& L) {
+  Work& w = L.fw;
+  const Index T_ = w.steps, H = s_.hidden;
+  const T p = T(act_default_param(s_.act));
+  ensure_shape(L.dpre, H, w.h.cols());
+  ensure_shape(L.dh_next, H, w.batch);
+  for (Index t = T_ - 1; t >= 0; --t) {
+    auto dh = step_cols(L.dh, t, T_);  // dL/dh_t from above (+ from h_{t+1} below)
+    auto dpre = step_cols(L.dpre, t, T_);
+    act_backward_into<T>(s_.act, p, step_cols(w.pre, t, T_), step_cols(w.h, t, T_), dh, dpre);
+    const bool carry = t > 0 && !(s_.truncate > 0 && t % s_.truncate == 0);
+    if (carry) {
+      gemm_tn<T>(L.dh_next, L.w_hh.W(), dpre);  // dL/dh_{t-1} += W_hh^T dpre_t
+      step_cols(L.dh, t - 1, T_) += L.dh_next;
+    }
+  }
+  // dW_hh = sum_{t>=1} dpre_t h_{t-1}^T
+  if (T_ == 1) L.w_hh.dW().setZero();
+  for (Index t = 1; t < T_; ++t)
+    gemm_nt<T>(L.w_hh.dW(), step_cols(L.dpre, t, T_), step_cols(w.h, t - 1, T_), t == 1 ? T(0) : T(1));
+}
+
+template void Recurrent<float>::rnn_forward(Layer&, Work&);
+template void Recurrent<double>::rnn_forward(Layer&, Work&);
+template void Recurrent<float>::rnn_backward(Layer&);
+template void Recurrent<double>::rnn_backward(Layer&);
+
+}  // namespace stickbot::nn
