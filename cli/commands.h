@@ -14,5 +14,7 @@ void add_version_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_data_command(CLI::App& app);
+void add_robot_command(CLI::App& app);
+void add_retarget_command(CLI::App& app);
 
 }  // namespace stickbot::cli

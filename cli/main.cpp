@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   stickbot::cli::add_bench_command(app);
   stickbot::cli::add_demo_command(app);
   stickbot::cli::add_data_command(app);
+  stickbot::cli::add_robot_command(app);
+  stickbot::cli::add_retarget_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

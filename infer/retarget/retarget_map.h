@@ -1,0 +1,92 @@
+// infer/retarget/retarget_map.h — how human keypoints drive one robot (JSON, schema in
+// docs/formats-retarget-map.md).
+//
+// A map names, for one robot:
+//   positions   human keypoint -> point on a robot link (link frame offset, m), weight
+//   directions  human vector (keypoint a -> b, optionally made orthogonal to another vector and
+//               rotated by a limb twist angle) -> unit axis on a robot link, weight
+//   contacts    robot foot links with their sole corners and the human keypoints of that foot
+//   root        the human keypoint that drives the floating base (pelvis)
+//   locked joints, posture targets and weight, scaling mode, balance and IK settings
+// parse_map() checks the JSON's shape; bind() checks every link/joint against a RobotModel.
+// Errors: std::invalid_argument "FILE: positions[3].link: 'x' is not a link of robot 'g1'".
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "infer/robot/robot_model.h"
+
+namespace stickbot::infer {
+
+enum class Scaling { PerLimb, Height, ShoulderWidth, None };
+Scaling parse_scaling(const std::string& s);  // "per_limb" | "height" | "shoulder_width" | "none"
+const char* scaling_name(Scaling s);
+
+struct MapPosition {
+  std::string human, link, parent;  // parent: human keypoint this one hangs from for per-limb scaling ("" = canonical)
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  double weight = 1;
+  bool optional = false;  // skipped when the input lacks the keypoint
+  bool end_effector = false;  // counted in hand/foot error metrics
+  int link_index = -1;     // after bind()
+};
+
+struct MapDirection {
+  std::string name, link;
+  std::string from, to;                // human vector from -> to
+  std::string ortho_from, ortho_to;    // optional: remove the component along this vector
+  std::string twist;                   // optional: limb twist name in the input
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // link frame
+  double weight = 1;
+  bool optional = false;
+  int link_index = -1;
+};
+
+struct MapContact {
+  std::string link;
+  std::vector<std::string> human;      // keypoints of that foot (lowest decides contact)
+  std::vector<Eigen::Vector3d> sole;   // link frame
+  int link_index = -1;
+};
+
+struct RetargetMap {
+  std::string source;  // file
+  std::string robot;   // informational
+  bool floating_base = true;
+  Scaling scaling = Scaling::PerLimb;
+  std::string root_human = "pelvis", root_link;
+  Eigen::Vector3d root_offset = Eigen::Vector3d::Zero();
+  double root_weight = 1;
+  std::vector<MapPosition> positions;
+  std::vector<MapDirection> directions;
+  std::vector<MapContact> contacts;
+  std::vector<std::string> locked;
+  std::map<std::string, double> posture;  // joint -> value (rad/m); others 0 clamped into limits
+  double posture_weight = 1e-3;
+  bool balance = false;
+  bool inscribed_circle = false;
+  double balance_margin = 0.01;
+  double contact_height = 0.03;   // m above the foot keypoint's lowest height (human scale)
+  double contact_speed = 0.35;    // m/s horizontal
+  double temporal_weight = 1e-3;
+  double damping = 1e-4;
+  int iterations = 4;
+  int root_link_index = -1;
+
+  // Checks names against the robot, fills the *_index fields; throws on unknown links/joints.
+  void bind(const RobotModel& model);
+  nlohmann::json to_json() const;
+};
+
+RetargetMap parse_map(const nlohmann::json& j, const std::string& source);
+RetargetMap load_map_file(const std::string& path);
+
+// The canonical parent of a canonical keypoint name for per-limb scaling ("" for the root or
+// unknown names).
+std::string canonical_parent(const std::string& keypoint);
+
+}  // namespace stickbot::infer

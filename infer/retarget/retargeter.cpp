@@ -1,0 +1,216 @@
+#include "infer/retarget/retargeter.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "infer/ik/offline_solver.h"
+
+namespace stickbot::infer {
+
+namespace {
+
+IkSettings settings_from_map(const RetargetMap& map, double fps) {
+  IkSettings s;
+  s.max_iterations = map.iterations;
+  s.temporal_weight = map.temporal_weight;
+  s.damping = map.damping;
+  s.dt = 1.0 / fps;
+  s.balance = map.balance;
+  s.inscribed_circle = map.inscribed_circle;
+  s.balance_margin = map.balance_margin;
+  return s;
+}
+
+}  // namespace
+
+Eigen::VectorXd map_rest_configuration(const RobotModel& model, const RetargetMap& map) {
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
+  for (const auto& [name, v] : map.posture) q[model.require_joint(name)] = v;
+  for (int i = 0; i < model.nq(); ++i)
+    if (model.joints[i].bounded) q[i] = std::clamp(q[i], model.joints[i].lower, model.joints[i].upper);
+  return q;
+}
+
+Retargeter::Retargeter(const RobotModel& model, const RetargetMap& map, const std::vector<std::string>& names,
+                       const std::vector<std::string>& twist_names, double fps)
+    : model_(model),
+      map_(map),
+      scaler_(model, map, names, map_rest_configuration(model, map)),
+      solver_(model, settings_from_map(map, fps)),
+      rest_q_(map_rest_configuration(model, map)),
+      dt_(1.0 / fps) {
+  scaler_.set_twist_names(twist_names);
+  for (const MapPosition& p : map.positions) {
+    PositionTask t;
+    t.name = p.human;
+    t.link = p.link_index;
+    t.local = p.offset;
+    t.weight = p.weight;
+    tasks_.positions.push_back(t);
+  }
+  if (model.floating_base) {
+    PositionTask t;
+    t.name = "root";
+    t.link = map.root_link_index;
+    t.local = map.root_offset;
+    t.weight = map.root_weight;
+    root_task_ = int(tasks_.positions.size());
+    tasks_.positions.push_back(t);
+  }
+  for (const MapDirection& d : map.directions) {
+    DirectionTask t;
+    t.name = d.name;
+    t.link = d.link_index;
+    t.local_axis = d.axis;
+    t.weight = d.weight;
+    tasks_.directions.push_back(t);
+  }
+  for (const MapContact& c : map.contacts) {
+    ContactTask t;
+    t.name = c.link;
+    t.link = c.link_index;
+    t.sole_points = c.sole;
+    t.anchors.assign(c.sole.size(), Eigen::Vector3d::Zero());
+    tasks_.contacts.push_back(t);
+  }
+  tasks_.posture = rest_q_;
+  tasks_.posture_weight = Eigen::VectorXd::Constant(model.nq(), map.posture_weight);
+  tasks_.locked.assign(model.nq(), 0);
+  for (const std::string& l : map.locked) tasks_.locked[model.require_joint(l)] = 1;
+  pos_targets_.assign(map.positions.size(), Eigen::Vector3d::Zero());
+  dir_targets_.assign(map.directions.size(), Eigen::Vector3d::Zero());
+  prev_foot_.assign(map.contacts.size(), Eigen::Vector3d::Zero());
+  foot_ref_z_.assign(map.contacts.size(), 0.0);
+}
+
+void Retargeter::calibrate(const Eigen::Vector3d* k) {
+  scaler_.calibrate(k);
+  const auto& ckp = scaler_.contact_keypoints();
+  for (size_t c = 0; c < ckp.size(); ++c) {
+    double z = std::numeric_limits<double>::infinity();
+    for (int kp : ckp[c]) z = std::min(z, scaler_.aligned(k[kp]).z());
+    foot_ref_z_[c] = z;
+  }
+  have_prev_ = false;
+  solver_.reset();
+  for (ContactTask& c : tasks_.contacts) c.anchored = false;
+}
+
+IkState Retargeter::initial_state() const {
+  IkState s;
+  s.base = scaler_.rest_base();
+  s.q = rest_q_;
+  return s;
+}
+
+IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkState& state) {
+  scaler_.targets(k, twists, pos_targets_.data(), dir_targets_.data(), root_target_);
+  for (size_t i = 0; i < pos_targets_.size(); ++i) {
+    tasks_.positions[i].active = scaler_.position_active(int(i));
+    tasks_.positions[i].target = pos_targets_[i];
+  }
+  if (root_task_ >= 0) tasks_.positions[root_task_].target = root_target_;
+  for (size_t i = 0; i < dir_targets_.size(); ++i) {
+    tasks_.directions[i].active = scaler_.direction_active(int(i)) && dir_targets_[i].squaredNorm() > 0.5;
+    tasks_.directions[i].target = dir_targets_[i];
+  }
+  // Foot contacts from the human: low (near its standing height) and slow.
+  const auto& ckp = scaler_.contact_keypoints();
+  for (size_t c = 0; c < ckp.size(); ++c) {
+    double z = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int kp : ckp[c]) {
+      const Eigen::Vector3d a = scaler_.aligned(k[kp]);
+      z = std::min(z, a.z());
+      centre += a;
+    }
+    centre /= double(ckp[c].size());
+    const double speed = have_prev_ ? (centre - prev_foot_[c]).head<2>().norm() / dt_ : 0.0;
+    prev_foot_[c] = centre;
+    tasks_.contacts[c].in_contact = z - foot_ref_z_[c] < map_.contact_height && speed < map_.contact_speed;
+  }
+  have_prev_ = true;
+  return solver_.solve(tasks_, state);
+}
+
+RetargetResult retarget_sequence(const RobotModel& model, const RetargetMap& map, const HumanMotion& input,
+                                 const RetargetOptions& options) {
+  input.validate();
+  const HumanMotion motion = input.resampled(options.fps);
+  RetargetMap m = map;
+  if (options.balance_override) m.balance = options.balance;
+  if (options.calibration_frame < 0 || options.calibration_frame >= motion.frames)
+    throw std::invalid_argument("calibration frame " + std::to_string(options.calibration_frame) + " is outside the clip (" +
+                                std::to_string(motion.frames) + " frames at " + std::to_string(options.fps) + " fps)");
+  Retargeter r(model, m, motion.names, motion.twist_names, options.fps);
+  r.calibrate(&motion.at(options.calibration_frame, 0));
+  IkState state = r.initial_state();
+
+  RetargetResult out;
+  Trajectory& tr = out.trajectory;
+  tr.fps = options.fps;
+  for (const Joint& j : model.joints) tr.joint_names.push_back(j.name);
+  tr.base.resize(motion.frames);
+  tr.q.resize(model.nq(), motion.frames);
+  RetargetRecord& rec = out.record;
+  rec.positions = int(r.tasks().positions.size());
+  rec.directions = int(r.tasks().directions.size());
+  rec.contacts = int(r.tasks().contacts.size());
+  for (const auto& c : r.tasks().contacts) rec.max_sole = std::max(rec.max_sole, int(c.sole_points.size()));
+  const size_t T = size_t(motion.frames);
+  rec.position_target.resize(T * rec.positions);
+  rec.position_active.resize(T * rec.positions);
+  rec.direction_target.resize(T * rec.directions);
+  rec.in_contact.resize(T * rec.contacts);
+  rec.anchors.resize(T * rec.contacts * rec.max_sole);
+  rec.root_target.resize(T);
+  rec.solve_us.resize(T);
+  rec.com_margin.assign(T, std::numeric_limits<double>::quiet_NaN());
+  rec.balance_active.assign(T, 0);
+
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  const bool have_twists = !motion.twist_names.empty();
+  for (int t = 0; t < motion.frames; ++t) {
+    const auto t0 = clock::now();
+    const IkReport rep = r.step(&motion.at(t, 0), have_twists ? &motion.twists[size_t(t) * motion.twist_names.size()] : nullptr, state);
+    rec.solve_us[t] = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
+    tr.base[t] = state.base;
+    tr.q.col(t) = state.q;
+    const IkTasks& tk = r.tasks();
+    for (int i = 0; i < rec.positions; ++i) {
+      rec.position_target[t * rec.positions + i] = tk.positions[i].target;
+      rec.position_active[t * rec.positions + i] = tk.positions[i].active;
+    }
+    for (int i = 0; i < rec.directions; ++i)
+      rec.direction_target[t * rec.directions + i] = tk.directions[i].active ? tk.directions[i].target : Eigen::Vector3d::Zero();
+    bool any_contact = false;
+    for (int c = 0; c < rec.contacts; ++c) {
+      rec.in_contact[t * rec.contacts + c] = tk.contacts[c].in_contact;
+      any_contact |= tk.contacts[c].in_contact;
+      for (size_t k = 0; k < tk.contacts[c].anchors.size(); ++k)
+        rec.anchors[(t * rec.contacts + c) * rec.max_sole + k] = tk.contacts[c].anchors[k];
+    }
+    rec.root_target[t] = r.root_target();
+    if (any_contact && m.balance) rec.com_margin[t] = rep.com_margin;
+    rec.balance_active[t] = rep.balance_active;
+  }
+  if (options.offline) {
+    OfflineSettings os;
+    os.iterations = options.offline_iterations;
+    os.velocity_weight = options.offline_velocity_weight;
+    os.acceleration_weight = options.offline_acceleration_weight;
+    os.dt = 1.0 / options.fps;
+    os.posture_weight = m.posture_weight;
+    os.balance = m.balance;
+    os.balance_margin = m.balance_margin;
+    offline_refine(model, r.tasks(), rec, os, tr);
+  }
+  out.seconds = std::chrono::duration<double>(clock::now() - start).count();
+  return out;
+}
+
+}  // namespace stickbot::infer

@@ -1,0 +1,77 @@
+// infer/retarget/retargeter.h — human keypoints in, robot joint trajectory out.
+//
+// Retargeter is the per-frame engine (what a real-time runtime calls): construct once with a
+// robot, a bound map and the input's keypoint/twist names; calibrate() on a standing frame;
+// then step() per frame with that frame's keypoints (names order, metres, z up) and twists
+// (radians or nullptr). step() builds the IK tasks (scaled position targets, direction targets,
+// foot contacts detected from the human feet's height and speed) and runs IkSolver warm-started
+// from `state`; it does not allocate.
+//
+// retarget_sequence() runs a whole HumanMotion (validated, resampled to options.fps) and, with
+// options.offline, refines it with the whole-sequence solve (infer/ik/offline_solver.h).
+#pragma once
+
+#include <vector>
+
+#include "infer/ik/ik_solver.h"
+#include "infer/retarget/human_motion.h"
+#include "infer/retarget/human_scaler.h"
+#include "infer/retarget/retarget_map.h"
+#include "infer/retarget/trajectory.h"
+
+namespace stickbot::infer {
+
+struct RetargetOptions {
+  double fps = 30;
+  int calibration_frame = 0;
+  bool offline = false;
+  int offline_iterations = 6;
+  double offline_velocity_weight = 0.01;   // per (rad/frame)^2
+  double offline_acceleration_weight = 0.005;  // per (rad/frame^2)^2
+  bool balance_override = false, balance = false;  // override the map's balance setting
+};
+
+class Retargeter {
+ public:
+  Retargeter(const RobotModel& model, const RetargetMap& map, const std::vector<std::string>& keypoint_names,
+             const std::vector<std::string>& twist_names, double fps);
+
+  void calibrate(const Eigen::Vector3d* keypoints);
+  // The rest pose placed under the calibration frame's root target: a good first warm start.
+  IkState initial_state() const;
+  IkReport step(const Eigen::Vector3d* keypoints, const double* twists, IkState& state);
+
+  const IkTasks& tasks() const { return tasks_; }
+  const Eigen::Vector3d& root_target() const { return root_target_; }
+  IkSolver& solver() { return solver_; }
+  const HumanScaler& scaler() const { return scaler_; }
+  const RetargetMap& map() const { return map_; }
+
+ private:
+  const RobotModel& model_;
+  const RetargetMap& map_;
+  HumanScaler scaler_;
+  IkSolver solver_;
+  IkTasks tasks_;
+  Eigen::VectorXd rest_q_;
+  std::vector<Eigen::Vector3d> pos_targets_, dir_targets_, prev_foot_;
+  std::vector<double> foot_ref_z_;
+  Eigen::Vector3d root_target_ = Eigen::Vector3d::Zero();
+  int root_task_ = -1;
+  bool have_prev_ = false;
+  double dt_;
+};
+
+struct RetargetResult {
+  Trajectory trajectory;
+  RetargetRecord record;
+  double seconds = 0;  // wall time of the solve (per-frame + offline)
+};
+
+RetargetResult retarget_sequence(const RobotModel& model, const RetargetMap& map, const HumanMotion& motion,
+                                 const RetargetOptions& options);
+
+// The map's posture values (others 0), clamped into the joint limits.
+Eigen::VectorXd map_rest_configuration(const RobotModel& model, const RetargetMap& map);
+
+}  // namespace stickbot::infer
