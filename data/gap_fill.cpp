@@ -40,9 +40,17 @@ GapReport fill_gaps(std::vector<Eigen::Vector3d>& P, int T, int K, int max_gap, 
       const int a = start - 1, b = end;
       const Eigen::Vector3d pa = at(a, k), pb = at(b, k);
       const double h = double(b - a);
-      // slopes per frame: central across the gap edge when the outer neighbour exists
-      const Eigen::Vector3d ma = valid(a - 1, k) ? Eigen::Vector3d(pa - at(a - 1, k)) : Eigen::Vector3d((pb - pa) / h);
-      const Eigen::Vector3d mb = valid(b + 1, k) ? Eigen::Vector3d(at(b + 1, k) - pb) : Eigen::Vector3d((pb - pa) / h);
+      auto this_point = [&](int i) -> const Eigen::Vector3d& { return at(i, k); };
+      // slopes per frame from the outer neighbours: second-order one-sided differences when two
+      // are there (exact for quadratics), first-order with one, the secant with none
+      auto slope = [&](int at_i, int dir) -> Eigen::Vector3d {
+        const Eigen::Vector3d& p0 = this_point(at_i);
+        if (valid(at_i - dir, k) && valid(at_i - 2 * dir, k))
+          return double(dir) * (1.5 * p0 - 2.0 * this_point(at_i - dir) + 0.5 * this_point(at_i - 2 * dir));
+        if (valid(at_i - dir, k)) return double(dir) * (p0 - this_point(at_i - dir));
+        return (pb - pa) / h;
+      };
+      const Eigen::Vector3d ma = slope(a, 1), mb = slope(b, -1);
       for (int i = start; i < end; ++i) {
         const double s = (i - a) / h, s2 = s * s, s3 = s2 * s;
         const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
