@@ -115,24 +115,30 @@ IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
   prev_.base = state.base;
   prev_.q = state.q;
 
-  // Contact anchors: a foot that just touched down is held where it is now.
+  // Contact anchors: a foot that just touched down is held where it is now. On the first frame
+  // there is no "now" yet (the start pose is arbitrary): the feet follow their targets, only
+  // kept above the floor, and are anchored where that solve puts them.
   forward_kinematics(model_, data_, state.base, state.q);
-  for (ContactTask& c : tasks.contacts) {
-    if (!c.in_contact) {
-      c.anchored = false;
-      continue;
-    }
-    if (c.anchored && !first_) continue;
+  auto anchor = [&](ContactTask& c) {
     for (size_t k = 0; k < c.sole_points.size(); ++k) {
       c.anchors[k] = data_.link_pose[c.link].act(c.sole_points[k]);
       c.anchors[k].z() = tasks.floor_z;
     }
     c.anchored = true;
+  };
+  const bool first_frame = first_;
+  for (ContactTask& c : tasks.contacts) {
+    if (!c.in_contact || first_frame) {
+      c.anchored = false;
+      continue;
+    }
+    if (!c.anchored) anchor(c);
   }
 
   bool balance_on = false;
   Eigen::Vector2d com_target = Eigen::Vector2d::Zero();
-  for (int it = 0; it < settings_.max_iterations; ++it) {
+  const int iterations = first_frame ? std::max(settings_.max_iterations, settings_.first_frame_iterations) : settings_.max_iterations;
+  for (int it = 0; it < iterations; ++it) {
     if (it > 0) forward_kinematics(model_, data_, state.base, state.q);
     H_.setZero();
     g_.setZero();
@@ -158,12 +164,12 @@ IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
     for (const ContactTask& c : tasks.contacts) {
       for (size_t k = 0; k < c.sole_points.size(); ++k) {
         const Eigen::Vector3d x = data_.link_pose[c.link].act(c.sole_points[k]);
-        if (c.in_contact) {
+        if (c.in_contact && c.anchored) {
           point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
           const Eigen::Vector3d e = c.anchors[k] - x;
           H_.noalias() += settings_.contact_weight * J3_.transpose() * J3_;
           g_.noalias() += settings_.contact_weight * J3_.transpose() * e;
-        } else if (x.z() < tasks.floor_z) {
+        } else if (x.z() < tasks.floor_z || c.in_contact) {  // in contact, not anchored yet: flat on the floor
           point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
           H_.noalias() += settings_.floor_weight * J3_.row(2).transpose() * J3_.row(2);
           g_.noalias() += settings_.floor_weight * (tasks.floor_z - x.z()) * J3_.row(2).transpose();
@@ -210,6 +216,9 @@ IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
     if (dx_.cwiseAbs().maxCoeff() < settings_.step_tolerance) break;
   }
   forward_kinematics(model_, data_, state.base, state.q);
+  if (first_frame)
+    for (ContactTask& c : tasks.contacts)
+      if (c.in_contact) anchor(c);
   if (settings_.balance && !tasks.contacts.empty()) {
     center_of_mass(model_, data_);
     build_support(tasks, polygon_);

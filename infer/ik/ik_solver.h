@@ -35,6 +35,7 @@ struct IkState {
 
 struct IkSettings {
   int max_iterations = 4;
+  int first_frame_iterations = 30;  // the first frame starts from an arbitrary pose
   double step_tolerance = 1e-5;   // stop when |dx|_inf is below
   double temporal_weight = 1e-3;  // lambda (per unit of squared rad or m)
   double damping = 1e-4;          // mu
@@ -46,7 +47,7 @@ struct IkSettings {
   bool balance = false;
   bool inscribed_circle = false;
   double balance_margin = 0.01;   // m inside the polygon edge
-  double balance_weight = 100;
+  double balance_weight = 1000;
   double contact_weight = 50;
   double floor_weight = 100;
 };

@@ -36,6 +36,7 @@ HumanScaler::HumanScaler(const RobotModel& model, const RetargetMap& map, const 
   };
   root_kp_ = require(map.root_human, "root");
   lhip_ = find("l_hip"), rhip_ = find("r_hip"), lsho_ = find("l_shoulder"), rsho_ = find("r_shoulder");
+  chest_ = find("chest"), neck_ = find("neck");
   const int P = int(map.positions.size());
   pos_keypoint_.assign(P, -1);
   for (int i = 0; i < P; ++i) {
@@ -103,6 +104,27 @@ HumanScaler::HumanScaler(const RobotModel& model, const RetargetMap& map, const 
   robot_point_.resize(P);
   for (int i = 0; i < P; ++i) robot_point_[i] = d.link_pose[map.positions[i].link_index].act(map.positions[i].offset);
   robot_root_ = d.link_pose[map.root_link_index].act(map.root_offset);
+  rigid_offset_.assign(P, Eigen::Vector3d::Zero());
+  for (int i = 0; i < P; ++i)
+    rigid_offset_[i] = robot_point_[i] - (pos_parent_[i] < 0 ? robot_root_ : robot_point_[pos_parent_[i]]);
+}
+
+Eigen::Matrix3d HumanScaler::body_frame(const Eigen::Vector3d* k, const Eigen::Matrix3d& R, bool chest) const {
+  const int l = chest ? lsho_ : lhip_, r = chest ? rsho_ : rhip_;
+  const int top = chest_ >= 0 ? chest_ : neck_;
+  if (l < 0 || r < 0 || top < 0) return Eigen::Matrix3d::Identity();
+  Eigen::Vector3d y = R * (k[l] - k[r]);
+  Eigen::Vector3d z = R * (k[top] - k[root_kp_]);
+  if (y.norm() < 1e-9 || z.norm() < 1e-9) return Eigen::Matrix3d::Identity();
+  y.normalize();
+  z -= z.dot(y) * y;
+  if (z.norm() < 1e-9) return Eigen::Matrix3d::Identity();
+  z.normalize();
+  Eigen::Matrix3d F;
+  F.col(0) = y.cross(z);
+  F.col(1) = y;
+  F.col(2) = z;
+  return F;
 }
 
 void HumanScaler::set_twist_names(const std::vector<std::string>& twist_names) {
@@ -139,6 +161,8 @@ void HumanScaler::calibrate(const Eigen::Vector3d* k) {
   const Eigen::Vector3d r = align_R_ * k[root_kp_];
   align_t_ = Eigen::Vector3d(-r.x(), -r.y(), -floor_);
   human_root_calib_ = aligned(k[root_kp_]);
+  pelvis_calib_ = body_frame(k, align_R_, false);
+  chest_calib_ = body_frame(k, align_R_, true);
 
   const int P = int(map_.positions.size());
   auto human_point = [&](int i) { return i < 0 ? human_root_calib_ : aligned(k[pos_keypoint_[i]]); };
@@ -190,12 +214,20 @@ void HumanScaler::targets(const Eigen::Vector3d* k, const double* twists, Eigen:
   }
   auto a = [&](int kp) { return Eigen::Vector3d(R * k[kp] + t); };
   const Eigen::Vector3d human_root = a(root_kp_);
+  // rotations of the human pelvis and chest since calibration (rigid attachments)
+  const Eigen::Matrix3d pelvis_rot = body_frame(k, R, false) * pelvis_calib_.transpose();
+  const Eigen::Matrix3d chest_rot = body_frame(k, R, true) * chest_calib_.transpose();
   for (int i : order_) {
     if (pos_keypoint_[i] < 0) continue;
     const int p = pos_parent_[i];
     const Eigen::Vector3d& parent_target = p < 0 ? out_root : work_[p];
-    const Eigen::Vector3d parent_human = p < 0 ? human_root : a(pos_keypoint_[p]);
-    work_[i] = parent_target + scale_[i] * (a(pos_keypoint_[i]) - parent_human);
+    const std::string& rigid = map_.positions[i].rigid;
+    if (!rigid.empty()) {
+      work_[i] = parent_target + (rigid == "chest" ? chest_rot : pelvis_rot) * rigid_offset_[i];
+    } else {
+      const Eigen::Vector3d parent_human = p < 0 ? human_root : a(pos_keypoint_[p]);
+      work_[i] = parent_target + scale_[i] * (a(pos_keypoint_[i]) - parent_human);
+    }
     out_pos[i] = work_[i];
   }
   for (size_t i = 0; i < map_.directions.size(); ++i) {

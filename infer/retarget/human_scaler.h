@@ -71,6 +71,12 @@ class HumanScaler {
   double root_scale_ = 1, floor_ = 0;
   mutable std::vector<Eigen::Vector3d> work_;
   Eigen::Matrix3d heading(const Eigen::Vector3d* k) const;  // rotation taking the human's facing to +x
+  // Human body frames (columns x forward, y left, z up) in the given rotation R of the input;
+  // identity when the keypoints are missing.
+  Eigen::Matrix3d body_frame(const Eigen::Vector3d* k, const Eigen::Matrix3d& R, bool chest) const;
+  int chest_ = -1, neck_ = -1;
+  Eigen::Matrix3d pelvis_calib_ = Eigen::Matrix3d::Identity(), chest_calib_ = Eigen::Matrix3d::Identity();
+  std::vector<Eigen::Vector3d> rigid_offset_;  // robot rest offset from the parent's point
 };
 
 }  // namespace stickbot::infer

@@ -115,7 +115,9 @@ RetargetMap parse_map(const json& j, const std::string& source) {
     if (p.contains("offset")) mp.offset = vec3(p["offset"], source, w + ".offset");
     mp.weight = num(p, "weight", 1.0, source, w);
     mp.optional = flag(p, "optional", false, source, w);
-    mp.end_effector = flag(p, "end_effector", false, source, w);
+    mp.rigid = str(p, "rigid", source, w, false);
+    if (!mp.rigid.empty() && mp.rigid != "pelvis" && mp.rigid != "chest")
+      fail(source, w + ".rigid", "expected \"pelvis\" or \"chest\"");
     if (mp.weight < 0) fail(source, w + ".weight", "must be >= 0");
     m.positions.push_back(mp);
   }
@@ -245,7 +247,7 @@ nlohmann::json RetargetMap::to_json() const {
     json e = {{"human", p.human}, {"link", p.link}, {"offset", {p.offset.x(), p.offset.y(), p.offset.z()}}, {"weight", p.weight}};
     if (!p.parent.empty()) e["parent"] = p.parent;
     if (p.optional) e["optional"] = true;
-    if (p.end_effector) e["end_effector"] = true;
+    if (!p.rigid.empty()) e["rigid"] = p.rigid;
     j["positions"].push_back(e);
   }
   for (const auto& d : directions) {

@@ -31,7 +31,10 @@ struct MapPosition {
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   double weight = 1;
   bool optional = false;  // skipped when the input lacks the keypoint
-  bool end_effector = false;  // counted in hand/foot error metrics
+  // "pelvis" or "chest": the keypoint is rigid on that human body frame (hips on the pelvis,
+  // shoulders on the chest): its target is the parent's target plus the robot's own rest offset
+  // turned by the human frame's rotation since calibration, so a rigid robot part can meet it.
+  std::string rigid;
   int link_index = -1;     // after bind()
 };
 
