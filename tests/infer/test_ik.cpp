@@ -235,6 +235,7 @@ TEST(IkSolver, BalanceKeepsComOverTheFeet) {
     t.contacts.push_back(c);
   }
   t.floor_z = 0;
+  ik.solve(t, st);  // first frame: the feet touch down and are anchored where they stand
   // ask the torso to lean 25 cm forward: without balance the CoM leaves the feet
   t.positions[0].target += Eigen::Vector3d(0.25, 0, -0.05);
   IkState free_state = st;
@@ -243,6 +244,11 @@ TEST(IkSolver, BalanceKeepsComOverTheFeet) {
     s2.balance = false;
     IkSolver free_ik(m, s2);
     IkTasks t2 = t;
+    IkState start = free_state;
+    t2.positions[0].target -= Eigen::Vector3d(0.25, 0, -0.05);
+    free_ik.solve(t2, start);  // anchor, as above
+    t2.positions[0].target += Eigen::Vector3d(0.25, 0, -0.05);
+    free_state = start;
     free_ik.solve(t2, free_state);
     RobotData d(m);
     forward_kinematics(m, d, free_state.base, free_state.q);

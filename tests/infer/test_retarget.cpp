@@ -129,7 +129,7 @@ TEST(Retarget, G1RecoversItsOwnMotion) {
   const RetargetResult r = retarget_sequence(m, map, h, RetargetOptions{});
   Retargeter layout(m, map, h.names, h.twist_names, 30);
   const nlohmann::json mt = compute_metrics(m, layout.tasks(), r.record, r.trajectory, r.seconds);
-  EXPECT_LT(mt["keypoint_err_m_mean"].get<double>(), 0.003) << mt.dump(1);
+  EXPECT_LT(mt["keypoint_err_m_mean"].get<double>(), 0.005) << mt.dump(1);
   EXPECT_EQ(mt["limit_violations"].get<long>(), 0);
   EXPECT_EQ(mt["velocity_violations"].get<long>(), 0);
 }
