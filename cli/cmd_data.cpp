@@ -166,6 +166,9 @@ void add_data_command(CLI::App& app) {
                              : !data::recording_format(i->input).empty()
                                  ? data::recording_info(i->input, i->rec.options())
                                  : throw DataError(i->input + ": not a dataset (.h5) nor a supported recording (.c3d .bvh .amc .trc .csv)");
+    if (j.contains("warnings"))
+      for (const auto& w : j["warnings"]) std::cerr << "stickbot: warning: " << w.get<std::string>() << "\n";
+    if (j.contains("warning")) std::cerr << "stickbot: warning: " << j["warning"].get<std::string>() << "\n";
     if (i->json) std::printf("%s\n", j.dump().c_str());
     else std::printf("%s", data::format_info_text(j).c_str());
   });

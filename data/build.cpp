@@ -168,9 +168,12 @@ BuildReport build_dataset(const std::vector<std::string>& inputs, const std::str
     bar.tick();
   }
   omp_set_max_active_levels(saved_levels);
-  bar.finish();
   for (const auto& e : errors)
-    if (!e.empty()) fail(e);
+    if (!e.empty()) {
+      bar.abandon();
+      fail(e);
+    }
+  bar.finish();
   BuildReport rep;
   DatasetWriter w(out);
   for (auto& s : seqs) {

@@ -40,4 +40,10 @@ void Progress::finish() {
   draw(true);
 }
 
+void Progress::abandon() {
+  if (!enabled_ || finished_) return;
+  finished_ = true;
+  if (tty_) std::fprintf(stderr, "\n");
+}
+
 }  // namespace stickbot::data

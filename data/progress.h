@@ -16,6 +16,8 @@ class Progress {
   Progress(std::string label, long total, bool enabled = true);
   void tick(long n = 1);
   void finish();
+  // Ends a bar that will not finish (an error follows): a newline on a terminal, nothing otherwise.
+  void abandon();
 
  private:
   void draw(bool final);
