@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -173,6 +174,55 @@ TEST(DataCli, BuildInfoExportOnGeneratedBvh) {
   expect_one_line_error(r, "unknown joint 'Knee'");
   EXPECT_NE(r.err.find("available: Hips, Chest"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp.file("y.h5")));
+  EXPECT_TRUE(no_leftovers(tmp.path()));
+}
+
+TEST(DataCli, MarkerTableWithKeypointLabelsAndRealCameras) {
+  TempDir tmp;
+  // a TRC whose marker labels are the stick24 names: --map none
+  const char* names[24] = {"SpineBase", "SpineMid", "SpineShoulder", "ShoulderLeft", "ElbowLeft", "WristLeft", "HandLeft", "ShoulderRight",
+                           "ElbowRight", "WristRight", "HandRight", "HipLeft", "KneeLeft", "AnkleLeft", "HipRight", "KneeRight",
+                           "AnkleRight", "HeadTop", "HandTipLeft", "ThumbLeft", "HandTipRight", "ThumbRight", "FootLeft", "FootRight"};
+  std::ostringstream t;
+  t << "PathFileType\t4\t(X/Y/Z)\tk.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n50\t50\t100\t24\tmm\nFrame#\tTime";
+  for (const char* n : names) t << "\t" << n << "\t\t";
+  t << "\n\t\n\n";
+  for (int f = 0; f < 100; ++f) {
+    t << f + 1 << "\t" << f / 50.0;
+    for (int k = 0; k < 24; ++k) {
+      const double side = std::string(names[k]).find("Left") != std::string::npos ? 1 : std::string(names[k]).find("Right") != std::string::npos ? -1 : 0;
+      if (k == 5 && f >= 40 && f < 44) {  // a 4-frame gap in the left wrist
+        t << "\t\t\t";
+        continue;
+      }
+      t << "\t" << 150 * side + 10 * std::sin(0.1 * f + k) << "\t" << 1000 + 30 * k << "\t" << 5 * f;
+    }
+    t << "\n";
+  }
+  write(tmp.file("k.trc"), t.str());
+  // one real camera, T in the recording's unit (mm), 3 m in front of the subject
+  write(tmp.file("cams.json"), R"({"cameras": [{"name": "front", "R": [[-1,0,0],[0,-1,0],[0,0,1]], "T": [0, 1200, -3000],
+      "f": [1000, 1000], "c": [500, 500], "k": [0, 0, 0], "p": [0, 0], "width": 1000, "height": 1000}]})");
+  CliRun r = run_stickbot("data build " + tmp.file("k.trc") + " --map none --keypoints stick24 --camera-file " + tmp.file("cams.json") +
+                              " --out " + tmp.file("k.h5"),
+                          tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run_stickbot("data info " + tmp.file("k.h5") + " --json", tmp);
+  const json j = json::parse(r.out);
+  EXPECT_EQ(j["frames"], 100);
+  EXPECT_DOUBLE_EQ(j["fps"].get<double>(), 50);
+  EXPECT_EQ(j["cameras_per_sequence"], 1);
+  r = run_stickbot("data export " + tmp.file("k.h5") + " --format csv --out " + tmp.file("k.csv"), tmp);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream csv(slurp(tmp.file("k.csv")));
+  std::string head, row;
+  std::getline(csv, head);
+  for (int i = 0; i <= 41; ++i) std::getline(csv, row);  // frame 41: inside the filled gap
+  EXPECT_EQ(head.substr(0, 52), "sequence,subject,action,frame,time,SpineBase_x,Spin");
+  EXPECT_EQ(row.find(",,"), std::string::npos) << row;  // the gap is filled (no empty cell for keypoints)
+  // --map none needs the labels to be the keypoint names
+  r = run_stickbot("data build " + tmp.file("k.trc") + " --map none --keypoints h36m17 --out " + tmp.file("h.h5"), tmp);
+  expect_one_line_error(r, "unknown marker 'Hip'");
   EXPECT_TRUE(no_leftovers(tmp.path()));
 }
 
