@@ -159,8 +159,20 @@ SkeletonMap parse_map(const std::string& source, const std::string& text) {
       const std::string where = source + ": limbs." + kLimbNames[l];
       if (!j["limbs"].contains(kLimbNames[l])) fail(source + ": expected limb \"" + kLimbNames[l] + "\" in \"limbs\"");
       const json& r = j["limbs"][kLimbNames[l]];
-      m.limbs[l] = {get_string(r, "segment", where), get_string(r, "parent", where), get_string(r, "from", where),
-                    get_string(r, "to", where)};
+      LimbRule& lr = m.limbs[l];
+      lr.segment = get_string(r, "segment", where);
+      lr.parent = get_string(r, "parent", where);
+      lr.from = get_string(r, "from", where);
+      lr.to = get_string(r, "to", where);
+      if (r.contains("reference")) {
+        const json& ref = r["reference"];
+        if (!ref.contains("axis") || !ref["axis"].is_array() || ref["axis"].size() != 3 || !ref.contains("angle_deg"))
+          fail(where + ": expected \"reference\": {\"axis\": [x, y, z], \"angle_deg\": a}");
+        for (int i = 0; i < 3; ++i) lr.reference_axis[i] = ref["axis"][i].get<double>();
+        if (lr.reference_axis.norm() < 1e-9) fail(where + ": reference axis must not be zero");
+        lr.reference_axis.normalize();
+        lr.reference_angle = ref["angle_deg"].get<double>() * 3.14159265358979323846 / 180;
+      }
     }
   }
   if (j.contains("lateral")) {

@@ -10,7 +10,7 @@
 //     {"between": [A, B], "t": 0.5}      (1-t) A + t B
 //     {"mean": [A, B, ...]}              the centroid
 //   and which joints define the 8 limbs' twist labels ("limbs": name -> {segment, parent, from,
-//   to}) and the body's right->left direction at rest ("lateral": {from, to}).
+//   to, optional "reference": {"axis": [x,y,z], "angle_deg": a}}) and the body's right->left direction at rest ("lateral": {from, to}).
 //   `--map none`: the landmarks are the keypoint names themselves (marker tables labelled with
 //   the set's names). Names are resolved with resolve_*; an unknown joint fails with the list of
 //   available names. Named sets and maps resolve from models/ (see find_model_file).
@@ -56,6 +56,11 @@ extern const std::array<const char*, kLimbs> kLimbNames;  // upperarm_l, upperar
 
 struct LimbRule {
   std::string segment, parent, from, to;
+  // Optional reference pose for the label: a rotation of the segment (its own frame) applied on
+  // top of the rest pose, for skeletons whose rest pose is far from a natural one (Bandai's left
+  // thigh points up at rest; twist from a ~180 degree swing is ill-conditioned).
+  Eigen::Vector3d reference_axis = Eigen::Vector3d::UnitX();
+  double reference_angle = 0;  // radians
 };
 
 struct SkeletonMap {

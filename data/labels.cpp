@@ -22,10 +22,12 @@ LabelSetup setup_labels(const Skeleton& skel, const SkeletonMap& map) {
     j.to = skel.require(r.to, where);
     const Eigen::Vector3d d = rest.pos(0, j.to) - rest.pos(0, j.from);
     if (d.norm() < 1e-9) fail(where + ": 'from' and 'to' coincide at rest; the long axis is undefined");
-    s.seg_rest[l] = rest.rot(0, j.segment);
     s.par_rest[l] = rest.rot(0, j.parent);
-    s.axis_local[l] = s.seg_rest[l].transpose() * d.normalized();
-    s.rest_rel[l] = Eigen::Quaterniond(s.par_rest[l].transpose() * s.seg_rest[l]).normalized();
+    s.axis_local[l] = rest.rot(0, j.segment).transpose() * d.normalized();
+    // the label's reference: the rest pose, turned by the map's optional reference rotation
+    const Eigen::Quaterniond ref(Eigen::AngleAxisd(r.reference_angle, r.reference_axis));
+    s.rest_rel[l] = (Eigen::Quaterniond(s.par_rest[l].transpose() * rest.rot(0, j.segment)) * ref).normalized();
+    s.seg_rest[l] = s.par_rest[l] * s.rest_rel[l].toRotationMatrix();
   }
   if (!map.lateral_from.empty()) {
     const int a = skel.require(map.lateral_from, map.source_file + " (lateral)");

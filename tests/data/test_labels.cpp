@@ -7,6 +7,7 @@
 
 #include "data/amc.h"
 #include "data/asf.h"
+#include "data/bvh.h"
 #include "data/discontinuity.h"
 #include "data/fk.h"
 #include "data/keypoint_set.h"
@@ -186,4 +187,18 @@ TEST(Twist, Hdm05KneeHingeAndWristTwist) {
   }
   EXPECT_LT(shank, 1e-5);  // the knee axis is perpendicular to the tibia to the file's 6 digits
   EXPECT_LT(wrist, 0.01);
+}
+
+TEST(Twist, BandaiThighReferenceMakesStandingZero) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  // Bandai's rest pose has the left thigh pointing up and the right one twisted half a turn; the
+  // map's reference rotations make a standing subject's thigh twist small (without them the labels
+  // sat near +-180 degrees, where a ~180 degree swing makes the twist ill-conditioned)
+  const SkeletonMap map = load_map("bandai");
+  for (const char* clip : {"bow_normal_001", "walk_normal_001", "bye_old_001", "guide_proud_001"}) {
+    const SkeletalClip c = bvh_to_clip(read_bvh(shared + "/data/bandai1/dataset-1_" + clip + ".bvh", 0.01));
+    Labels L;
+    compute_labels(setup_labels(c.skeleton, map), forward_kinematics(c.skeleton, c.motion), TwistMethod::SwingTwist, L);
+    for (int l : {4, 5}) EXPECT_LT(std::abs(L.twist[l]), 45 * kDeg) << clip << " " << kLimbNames[l] << " " << L.twist[l] / kDeg;
+  }
 }
