@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "nn/act_kernels.h"
 #include "nn/parallel.h"
 
 namespace stickbot::nn {
@@ -15,19 +16,15 @@ constexpr ActName kActs[] = {
     {Act::Sigmoid, "sigmoid", 0},
 };
 
-constexpr double kSoftplusThreshold = 20;  // PyTorch's default: linear above it
-
 // One kernel per activation over a column range; the switch runs once per range, not per element.
 template <class T, class X, class Y>
 void forward_block(Act a, T p, const X& x, Y&& y) {
   switch (a) {
     case Act::Identity: y = x; break;
     case Act::ReLU: y = x.cwiseMax(T(0)); break;
-    case Act::LeakyReLU: y = (x.array() > T(0)).select(x, p * x); break;
-    case Act::ELU: y = (x.array() > T(0)).select(x.array(), p * (x.array().exp() - T(1))).matrix(); break;
-    case Act::Softplus:  // PyTorch: bx > 20 ? x : log1p(exp(bx)) / b
-      y = (p * x.array() > T(kSoftplusThreshold)).select(x.array(), (p * x.array()).exp().log1p() / p).matrix();
-      break;
+    case Act::LeakyReLU: y = x.unaryExpr(kernels::LeakyForward<T>{p}); break;
+    case Act::ELU: y = x.unaryExpr(kernels::EluForward<T>{p}); break;
+    case Act::Softplus: y = x.unaryExpr(kernels::SoftplusForward<T>{p}); break;
     case Act::Tanh: y = x.array().tanh().matrix(); break;
     case Act::Sigmoid: y = (T(1) / (T(1) + (-x.array()).exp())).matrix(); break;
   }
@@ -37,12 +34,10 @@ template <class T, class X, class Y, class G, class D>
 void backward_block(Act a, T p, const X& x, const Y& y, const G& g, D&& dx) {
   switch (a) {
     case Act::Identity: dx = g; break;
-    case Act::ReLU: dx = (x.array() > T(0)).select(g, T(0)); break;
-    case Act::LeakyReLU: dx = (x.array() > T(0)).select(g, p * g); break;
-    case Act::ELU: dx = (x.array() > T(0)).select(g.array(), g.array() * (y.array() + p)).matrix(); break;
-    case Act::Softplus:  // d/dx = sigmoid(b x), exactly 1 past the threshold (as PyTorch)
-      dx = (p * x.array() > T(kSoftplusThreshold)).select(g.array(), g.array() / (T(1) + (-p * x.array()).exp())).matrix();
-      break;
+    case Act::ReLU: dx = x.binaryExpr(g, kernels::LeakyBackward<T>{T(0)}); break;
+    case Act::LeakyReLU: dx = x.binaryExpr(g, kernels::LeakyBackward<T>{p}); break;
+    case Act::ELU: dx = x.binaryExpr(g, kernels::EluBackward<T>{p}); break;
+    case Act::Softplus: dx = x.binaryExpr(g, kernels::SoftplusBackward<T>{p}); break;
     case Act::Tanh: dx = (g.array() * (T(1) - y.array().square())).matrix(); break;
     case Act::Sigmoid: dx = (g.array() * y.array() * (T(1) - y.array())).matrix(); break;
   }

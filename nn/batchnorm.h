@@ -25,6 +25,7 @@ class BatchNorm1d : public Module<T> {
   Index in_features() const override { return n_; }
   Index out_features() const override { return n_; }
   nlohmann::json config() const override;
+  bool couples_batch() const override { return true; }
 
   // Per-feature y = scale * x + shift that equals this layer in Eval mode (for folding).
   void eval_affine(Vec<T>& scale, Vec<T>& shift) const;

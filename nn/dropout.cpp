@@ -9,21 +9,15 @@
 namespace stickbot::nn {
 
 template <class T>
-void dropout_mask(Mat<T>& mask, double p, uint64_t call_seed) {
+void dropout_mask(Mat<T>& mask, double p, uint64_t call_seed, Index first_element) {
   // Keep an element when a 32-bit uniform integer is >= p * 2^32.
   const uint64_t threshold = uint64_t(p * 4294967296.0);
   const T keep_scale = T(1.0 / (1.0 - p));
   T* m = mask.data();
-  parallel_range(mask.size(), [&](Index i0, Index i1) {  // chunks start at even indices
-    const Index pairs = (i1 - i0) / 2;
-    T* mm = m + i0;
-    const uint64_t j0 = uint64_t(i0 >> 1);
-    for (Index j = 0; j < pairs; ++j) {  // one 64-bit draw gives two 32-bit uniforms; vectorises
-      const uint64_t r = counter_u64(call_seed, j0 + uint64_t(j));
-      mm[2 * j] = keep_scale * T((r & 0xffffffffu) >= threshold);  // branch-free
-      mm[2 * j + 1] = keep_scale * T((r >> 32) >= threshold);
-    }
-    if ((i1 - i0) & 1) m[i1 - 1] = keep_scale * T((counter_u64(call_seed, uint64_t((i1 - 1) >> 1)) & 0xffffffffu) >= threshold);
+  const uint64_t base = uint64_t(first_element);
+  parallel_range(mask.size(), [&](Index i0, Index i1) {
+    for (Index i = i0; i < i1; ++i)  // branch-free; vectorises
+      m[i] = keep_scale * T((counter_u64(call_seed, base + uint64_t(i)) >> 32) >= threshold);
   });
 }
 
@@ -44,7 +38,7 @@ const Mat<T>& Dropout<T>::forward(const Mat<T>& x, Mode mode) {
   if (!active_) return x;
   ensure_shape(mask_, x.rows(), x.cols());
   ensure_shape(y_, x.rows(), x.cols());
-  dropout_mask(mask_, p_, splitmix64(seed_ + (random_step_ ? *random_step_ : 0)));
+  dropout_mask(mask_, p_, splitmix64(seed_ + (random_step_ ? *random_step_ : 0)), this->column_offset_ * x.rows());
   y_.array() = x.array() * mask_.array();
   return y_;
 }
@@ -62,8 +56,8 @@ nlohmann::json Dropout<T>::config() const {
   return {{"type", "dropout"}, {"features", n_}, {"p", p_}};
 }
 
-template void dropout_mask<float>(Mat<float>&, double, uint64_t);
-template void dropout_mask<double>(Mat<double>&, double, uint64_t);
+template void dropout_mask<float>(Mat<float>&, double, uint64_t, Index);
+template void dropout_mask<double>(Mat<double>&, double, uint64_t, Index);
 template class Dropout<float>;
 template class Dropout<double>;
 

@@ -10,10 +10,12 @@
 
 namespace stickbot::nn {
 
-// Fills `mask` (already shaped) with 0 or 1/(1-p), keeping each element with probability 1-p,
-// from the counter-based stream `call_seed`. Shared by Dropout and the recurrent layers.
+// Fills `mask` (already shaped) with 0 or 1/(1-p), keeping each element with probability 1-p.
+// Element i draws value first_element + i of the counter-based stream `call_seed`, so a slice
+// of a batch (first_element = its offset) gets exactly the slice of the whole batch's mask.
+// Shared by Dropout and the recurrent layers.
 template <class T>
-void dropout_mask(Mat<T>& mask, double p, uint64_t call_seed);
+void dropout_mask(Mat<T>& mask, double p, uint64_t call_seed, Index first_element = 0);
 
 template <class T>
 class Dropout : public Module<T> {

@@ -88,10 +88,23 @@ void eigen_assign(MRef<T>& C, const P& product, T beta) {
 
 }  // namespace
 
+// One column (streaming inference, batch 1): a matrix-vector product. Eigen's GEMV neither
+// packs nor allocates, where a BLAS GEMM call would pack A on every call.
+template <class T, class P>
+void gemv_assign(MRef<T>& C, const P& product, T beta) {
+  auto c = C.col(0);
+  if (beta == T(0)) c.noalias() = product;
+  else {
+    if (beta != T(1)) c *= beta;
+    c.noalias() += product;
+  }
+}
+
 template <class T>
 void gemm_nn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.rows() && C.cols() == B.cols() && A.cols() == B.rows());
   if (C.size() == 0) return;
+  if (C.cols() == 1) return gemv_assign(C, alpha * A * B.col(0), beta);
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
     blas(CblasNoTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.cols()), alpha, A.data(),
@@ -106,6 +119,7 @@ template <class T>
 void gemm_tn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.cols() && C.cols() == B.cols() && A.rows() == B.rows());
   if (C.size() == 0) return;
+  if (C.cols() == 1) return gemv_assign(C, alpha * A.transpose() * B.col(0), beta);
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.rows() > 0) {
     blas(CblasTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.rows()), alpha, A.data(),
@@ -120,6 +134,7 @@ template <class T>
 void gemm_nt(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.rows() && C.cols() == B.rows() && A.cols() == B.cols());
   if (C.size() == 0) return;
+  if (C.cols() == 1) return gemv_assign(C, alpha * A * B.row(0).transpose(), beta);
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
     blas(CblasNoTrans, CblasTrans, int(C.rows()), int(C.cols()), int(A.cols()), alpha, A.data(),

@@ -48,11 +48,21 @@ class Module {
   virtual const Mat<T>& step(const Mat<T>& x_t) { return forward(x_t, Mode::Eval); }
   virtual void reset_state() {}
 
+  // True when a Train-mode output column depends on other columns of the batch (BatchNorm):
+  // such networks cannot train data-parallel on slices of the batch.
+  virtual bool couples_batch() const { return false; }
+
+  // The index of this forward's first column in the whole batch, for layers that draw per
+  // element (dropout): a per-thread replica working on a slice draws what the whole batch
+  // would, so results do not depend on the thread count. Containers pass it on.
+  virtual void set_column_offset(Index first_column) { column_offset_ = first_column; }
+
   // The first layer's input gradient is never used; skipping it saves a GEMM per step.
   virtual void set_needs_input_grad(bool needed) { needs_input_grad_ = needed; }
 
  protected:
   bool needs_input_grad_ = true;
+  Index column_offset_ = 0;
 };
 
 template <class T>

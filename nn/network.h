@@ -10,6 +10,14 @@
 //     must follow a forward in Train mode for training.
 //   * The first layer's input gradient is not computed unless set_needs_input_grad(true)
 //     (gradient checks with respect to the input turn it on).
+//   * Threads. Big networks run each layer's GEMM on all threads. Small networks (see
+//     Parallel::Auto) instead run data-parallel: per-thread replicas of the layer tree share
+//     the parameters and own their workspaces; Eval batches are cut into cache-sized chunks
+//     of chunk_samples() samples spread over the threads (one GEMM per layer per chunk), and a
+//     Train batch is split into one slice per thread whose gradients are summed in a fixed
+//     order. Data-parallel training needs a network without batch coupling (no BatchNorm);
+//     dropout masks then depend on the thread count (results stay reproducible for a given
+//     seed and thread count).
 #pragma once
 
 #include <cstdint>
@@ -38,12 +46,15 @@ class FlatBuffer {
   Index n_ = 0;
 };
 
+enum class Parallel { Auto, LayerGemm, DataParallel };
+
 template <class T>
 class Network {
  public:
   explicit Network(ModulePtr<T> root, uint64_t seed = 0);
   // Builds the tree from an architecture (nn/builder.h).
   explicit Network(const nlohmann::json& architecture, uint64_t seed = 0);
+  ~Network();
   Network(const Network&) = delete;
   Network& operator=(const Network&) = delete;
 
@@ -70,7 +81,12 @@ class Network {
   Param<T>* find_param(const std::string& name) const;
   Buffer<T>* find_buffer(const std::string& name) const;
 
-  void set_needs_input_grad(bool needed) { root_->set_needs_input_grad(needed); }
+  void set_needs_input_grad(bool needed) { root_->set_needs_input_grad(needed); needs_input_grad_ = needed; }
+  // Auto: data-parallel when the parameters are small (< 1M: they stay in each core's cache)
+  // and the batch has at least two chunks per thread (Eval) or a slice per thread (Train).
+  void set_parallel(Parallel p) { parallel_ = p; }
+  Index chunk_samples() const { return chunk_; }
+  void set_chunk_samples(Index n) { chunk_ = std::max<Index>(n, 1); }
   // Call after writing parameters directly (the optimizer, loading and reset do it): layers may
   // cache values derived from weights between Eval passes.
   void touch_params() { ++param_version_; }
@@ -80,7 +96,13 @@ class Network {
   uint64_t seed() const { return seed_; }
 
  private:
+  struct Replica;
   void bind();
+  bool data_parallel(Mode mode, Index batch, int threads) const;
+  const Mat<T>& forward_replicas(const Mat<T>& x, Mode mode, Index steps);
+  const Mat<T>& backward_replicas(const Mat<T>& grad_out);
+  void make_replicas(int n);
+
   ModulePtr<T> root_;
   uint64_t seed_;
   std::vector<Param<T>*> param_list_;
@@ -90,6 +112,13 @@ class Network {
   Index steps_ = -1;
   uint64_t random_step_ = 0;  // incremented after each Train-mode forward
   uint64_t param_version_ = 0;
+  bool needs_input_grad_ = false;
+  Parallel parallel_ = Parallel::Auto;
+  Index chunk_ = 256;
+  std::vector<std::unique_ptr<Replica>> replicas_;
+  bool last_forward_replicated_ = false;
+  Index last_steps_ = 1, last_out_steps_ = 1;
+  Mat<T> out_, dx_;
 };
 
 }  // namespace stickbot::nn

@@ -121,7 +121,8 @@ const Mat<T>& Recurrent<T>::forward(const Mat<T>& x, Mode mode) {
     if (l + 1 < s_.layers && mode == Mode::Train && s_.dropout > 0) {
       ensure_shape(L.mask, L.fw.h.rows(), L.fw.h.cols());
       ensure_shape(L.hd, L.fw.h.rows(), L.fw.h.cols());
-      dropout_mask(L.mask, s_.dropout, splitmix64(seed_ + uint64_t(l) * 0x51ed27ULL + (random_step_ ? *random_step_ : 0)));
+      dropout_mask(L.mask, s_.dropout, splitmix64(seed_ + uint64_t(l) * 0x51ed27ULL + (random_step_ ? *random_step_ : 0)),
+                   this->column_offset_ * L.mask.rows());
       L.hd.array() = L.fw.h.array() * L.mask.array();
       in = &L.hd;
     }

@@ -40,6 +40,13 @@ const Mat<T>& Sequential<T>::step(const Mat<T>& x_t) {
 }
 
 template <class T>
+bool Sequential<T>::couples_batch() const {
+  for (const auto& c : children_)
+    if (c->couples_batch()) return true;
+  return false;
+}
+
+template <class T>
 void Sequential<T>::reset_state() {
   for (auto& c : children_) c->reset_state();
 }

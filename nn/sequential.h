@@ -30,6 +30,8 @@ class Sequential : public Module<T> {
   void set_needs_input_grad(bool needed) override;
   const Mat<T>& step(const Mat<T>& x_t) override;
   void reset_state() override;
+  bool couples_batch() const override;
+  void set_column_offset(Index c) override { for (auto& ch : children_) ch->set_column_offset(c); }
 
   size_t size() const { return children_.size(); }
   Module<T>& child(size_t i) { return *children_[i]; }
@@ -54,6 +56,8 @@ class Residual : public Module<T> {
   void set_steps(Index steps) override { body_->set_steps(steps); }
   const Mat<T>& step(const Mat<T>& x_t) override;
   void reset_state() override { body_->reset_state(); }
+  bool couples_batch() const override { return body_->couples_batch(); }
+  void set_column_offset(Index c) override { body_->set_column_offset(c); }
   Module<T>& body() { return *body_; }
 
  private:

@@ -33,14 +33,14 @@ T Trainer<T>::step(const Mat<T>& x, const Mat<T>& y, Index steps, const Vec<T>* 
 
 template <class T>
 double Trainer<T>::evaluate(const Mat<T>& x, const Mat<T>& y, Index batch, Index steps) {
-  const Index n = y.cols();
+  const Index n = x.cols() / steps, ys = n ? y.cols() / n : 1;  // ys: target columns per sample
   double total = 0;
   for (Index s = 0; s < n; s += batch) {
     const Index b = std::min(batch, n - s);
     ensure_shape(xb_, x.rows(), b * steps);
-    ensure_shape(yb_, y.rows(), b);
+    ensure_shape(yb_, y.rows(), b * ys);
     xb_ = x.middleCols(s * steps, b * steps);
-    yb_ = y.middleCols(s, b);
+    yb_ = y.middleCols(s * ys, b * ys);
     const Mat<T>& pred = net_.forward(xb_, Mode::Eval, steps);
     total += double(loss_->forward(pred, yb_)) * double(b);
   }
@@ -52,13 +52,16 @@ std::vector<EpochReport> fit(Trainer<T>& tr, const Mat<T>& x, const Mat<T>& y, c
                              const FitConfig& cfg, const std::function<bool(const EpochReport&)>& on_epoch,
                              Index steps) {
   using clock = std::chrono::steady_clock;
-  const Index n = y.cols();
-  if (x.cols() != n * steps) throw std::invalid_argument("fit: x must have steps * y.cols() columns");
+  const Index n = x.cols() / steps;
+  if (x.cols() != n * steps) throw std::invalid_argument("fit: x must hold whole sequences of `steps` columns");
+  const Index ys = n ? y.cols() / n : 1;  // target columns per sample: 1 (many-to-one) or steps
+  if (y.cols() != n * ys || (ys != 1 && ys != steps))
+    throw std::invalid_argument("fit: y must have one column per sample or one per step");
   if (n < cfg.batch && cfg.drop_last) throw std::invalid_argument("fit: fewer samples than one minibatch");
   std::vector<Index> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), Index(0));
   Rng rng(cfg.shuffle_seed);
-  Mat<T> xb(x.rows(), cfg.batch * steps), yb(y.rows(), cfg.batch);
+  Mat<T> xb(x.rows(), cfg.batch * steps), yb(y.rows(), cfg.batch * ys);
   EarlyStopping stopper(cfg.patience > 0 ? cfg.patience : std::numeric_limits<int>::max());
   std::vector<EpochReport> reports;
   const auto t_start = clock::now();
@@ -71,11 +74,11 @@ std::vector<EpochReport> fit(Trainer<T>& tr, const Mat<T>& x, const Mat<T>& y, c
     bool out_of_time = false;
     for (Index s = 0; s + (cfg.drop_last ? cfg.batch : 1) <= n; s += cfg.batch) {
       const Index b = std::min(cfg.batch, n - s);
-      if (b != xb.cols() / steps) { xb.resize(x.rows(), b * steps); yb.resize(y.rows(), b); }
+      if (b != xb.cols() / steps) { xb.resize(x.rows(), b * steps); yb.resize(y.rows(), b * ys); }
       for (Index k = 0; k < b; ++k) {
         const Index src = order[size_t(s + k)];
         xb.middleCols(k * steps, steps) = x.middleCols(src * steps, steps);
-        yb.col(k) = y.col(src);
+        yb.middleCols(k * ys, ys) = y.middleCols(src * ys, ys);
       }
       sum += double(tr.step(xb, yb, steps));
       ++batches;

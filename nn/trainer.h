@@ -42,7 +42,8 @@ class Trainer {
   Trainer(Network<T>& net, std::unique_ptr<Loss<T>> loss, const TrainConfig& cfg);
 
   T step(const Mat<T>& x, const Mat<T>& y, Index steps = 1, const Vec<T>* sample_weights = nullptr);
-  // Mean loss over all columns of (x, y), in batches of `batch` samples, Eval mode.
+  // Mean loss over all samples of (x, y), in batches of `batch` samples, Eval mode. y has one
+  // column per sample or one per step.
   double evaluate(const Mat<T>& x, const Mat<T>& y, Index batch, Index steps = 1);
 
   Network<T>& net() { return net_; }
@@ -81,7 +82,7 @@ struct FitConfig {
 };
 
 // Returns false from the callback to stop. Columns of x are samples (steps = 1) or sequences
-// of `steps` columns each; y has one column per sample.
+// of `steps` columns each; y has one column per sample (many-to-one) or one per step.
 template <class T>
 std::vector<EpochReport> fit(Trainer<T>& trainer, const Mat<T>& x, const Mat<T>& y, const Mat<T>* x_val,
                              const Mat<T>* y_val, const FitConfig& cfg,

@@ -220,3 +220,43 @@ TEST(NoAllocation, ForwardBackwardStepAfterFirstBatch) {
     nn::set_gemm_backend(saved);
   }
 }
+
+// Data-parallel execution (per-thread replicas) gives what the single layer tree gives: Eval
+// outputs over many chunks, and Train outputs, gradients and dropout masks over slices.
+TEST(DataParallel, MatchesLayerGemm) {
+  const int saved = nn::threads();
+  nn::set_threads(2);
+  const json mlp = {{"type", "sequential"}, {"layers", json::array({
+      {{"type", "linear"}, {"in", 12}, {"out", 40}}, {{"type", "relu"}}, {{"type", "dropout"}, {"p", 0.3}},
+      {{"type", "linear"}, {"out", 5}}})}};
+  const json rec = {{"type", "sequential"}, {"layers", json::array({
+      {{"type", "lstm"}, {"in", 12}, {"hidden", 16}, {"layers", 2}, {"dropout", 0.2}},
+      {{"type", "rnn"}, {"hidden", 8}, {"nonlinearity", "softplus"}, {"return", "last"}},
+      {{"type", "linear"}, {"out", 5}}})}};
+  for (const auto& [arch, steps] : {std::make_pair(mlp, Index(1)), std::make_pair(rec, Index(3))}) {
+    nn::Network<double> a(arch, 4), b(arch, 4);
+    a.set_parallel(nn::Parallel::DataParallel);
+    b.set_parallel(nn::Parallel::LayerGemm);
+    a.set_chunk_samples(50);
+    a.set_needs_input_grad(true);
+    b.set_needs_input_grad(true);
+    const test::MatD xe = test::random_mat(12, 333 * steps, 1);  // 7 uneven chunks
+    EXPECT_LE((a.forward(xe, nn::Mode::Eval, steps) - b.forward(xe, nn::Mode::Eval, steps)).cwiseAbs().maxCoeff(), 1e-12);
+    const test::MatD x = test::random_mat(12, 37 * steps, 2);
+    const test::MatD ya = a.forward(x, nn::Mode::Train, steps), yb = b.forward(x, nn::Mode::Train, steps);
+    EXPECT_LE((ya - yb).cwiseAbs().maxCoeff(), 1e-12) << "train outputs (dropout masks) differ";
+    const test::MatD R = test::random_mat(5, 37, 3);
+    const test::MatD dxa = a.backward(R), dxb = b.backward(R);
+    EXPECT_LE((dxa - dxb).cwiseAbs().maxCoeff(), 1e-12);
+    const Eigen::Map<nn::Vec<double>> ga(a.grads(), a.flat_size()), gb(b.grads(), b.flat_size());
+    EXPECT_LE((ga - gb).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  // BatchNorm couples the batch: data-parallel training is refused, Eval is fine.
+  nn::Network<float> bn(nn::martinez_architecture({6, 9, 16, 1, 0.0, true}), 1);
+  bn.set_parallel(nn::Parallel::DataParallel);
+  const nn::Mat<float> x = test::random_mat(6, 64, 1).cast<float>();
+  nn::Network<float> ref(nn::martinez_architecture({6, 9, 16, 1, 0.0, true}), 1);
+  ref.set_parallel(nn::Parallel::LayerGemm);
+  EXPECT_LE((bn.forward(x, nn::Mode::Train) - ref.forward(x, nn::Mode::Train)).cwiseAbs().maxCoeff(), 1e-6);
+  nn::set_threads(saved);
+}
