@@ -178,7 +178,10 @@ std::string format_info_text(const json& j) {
     o << "\nactions:";
     for (const auto& [k, v] : j["actions"].items()) o << " " << k << " (" << v["sequences"] << ")";
     o << "\nlabels (degrees)        mean     std      min      max   jump-masked repaired singular\n";
-    for (const auto& [k, v] : j["labels"].items()) {
+    for (const char* limb : kLimbNames) {
+      const std::string k = limb;
+      if (!j["labels"].contains(k)) continue;
+      const json& v = j["labels"][k];
       if (!v.contains("mean")) {
         o << "  " << k << ": none\n";
         continue;

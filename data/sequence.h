@@ -13,7 +13,8 @@
 //     twist, twist_mask: T x 8; flexion: T x 4; arm_total_twist: T x 2
 //     segment_rotation: T x 8 x 3 x 3; segment_rot6d: T x 8 x 6
 //     per camera: keypoints2d T x K x 2 (pixels, NaN = not visible), keypoints3d_cam T x K x 3
-//   Marker sources have no twist labels (has_labels false).
+//   Marker sources have no twist labels (has_labels false). A generator that has keypoints but no
+//   skeleton packs them into a MarkerTable labelled with the set's names and uses map "none".
 //   Deterministic: virtual cameras and noise are seeded by options.seed and meta.name.
 #pragma once
 
