@@ -188,6 +188,11 @@ BvhClip parse_bvh(const std::string& source, const std::string& text, double met
   }
   // frames
   const int C = b.num_channels;
+  // every value takes at least two characters: a declared count the text cannot hold is a
+  // truncated (or lying) file, found before allocating for it
+  if (double(b.frames) * C * 2 > double(text.size()))
+    c.fail("expected " + std::to_string(b.frames) + " frames of " + std::to_string(C) + " values (Frames:), but the file is only " +
+           std::to_string(text.size()) + " bytes (truncated file?)");
   b.values.resize(size_t(b.frames) * C);
   for (int t = 0; t < b.frames; ++t) {
     if (!c.next_nonempty_line())

@@ -114,6 +114,7 @@ C3dFile parse_c3d(const std::string& source, const std::string& bytes, bool allo
       for (int d = 0; d < nd; ++d) {
         p.dims.push_back(r.u8(q + 2 + d, "dimension"));
         count *= size_t(p.dims.back());
+        if (count > bytes.size()) fail_at_byte(source, q + 2 + d, "expected parameter " + name + " to fit in the file, its dimensions say more");
       }
       q += 2 + size_t(nd);
       const size_t elem = size_t(std::abs(p.type));

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -69,7 +70,7 @@ MarkerTable parse_trc(const std::string& source, const std::string& text) {
     c.fail("expected " + std::to_string(markers) + " marker names (NumMarkers), got " + std::to_string(m.labels.size()));
   if (!c.next_line()) c.fail("expected the X1 Y1 Z1 ... line");
   m.frames = 0;
-  m.positions.reserve(size_t(frames) * size_t(markers));
+  m.positions.reserve(std::min(size_t(frames) * size_t(markers), text.size() / 2));
   const size_t M = m.labels.size();
   while (c.next_line()) {
     if (trim(c.line()).empty()) continue;

@@ -79,6 +79,15 @@ TEST(BadInput, BvhWrongChannelCountsAndNaNNameTheLine) {
   EXPECT_EQ(msg("1 2 3 nan 5 6\n1 2 3 4 5 6\n"), "bad.bvh:14: expected a finite number (value 4 of 6), got 'nan'");
   EXPECT_EQ(msg("1 2 3 4 5 6\n"), "bad.bvh:14: expected 2 frame lines (Frames:), got 1 (truncated file?)");
   EXPECT_EQ(msg("1 2 3 4 5 6\n1 2 3 4 5 6\n"), "accepted");
+  // a frame count the file cannot hold fails before anything is allocated for it
+  std::string huge = h;
+  huge.replace(huge.find("Frames: 2"), 9, "Frames: 99999999");
+  try {
+    parse_bvh("bad.bvh", huge + "1 2 3 4 5 6\n", 0.01);
+    ADD_FAILURE();
+  } catch (const DataError& e) {
+    EXPECT_NE(std::string(e.what()).find("but the file is only"), std::string::npos) << e.what();
+  }
 }
 
 TEST(BadInput, AmcTruncatedAndWrongCounts) {
