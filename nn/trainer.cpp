@@ -17,7 +17,7 @@ Trainer<T>::Trainer(Network<T>& net, std::unique_ptr<Loss<T>> loss, const TrainC
 }
 
 template <class T>
-T Trainer<T>::step(const Mat<T>& x, const Mat<T>& y, Index steps, const Vec<T>* w) {
+T Trainer<T>::step(const Mat<T>& x, const Mat<T>& y, Index steps, const Mat<T>* w) {
   const Mat<T>& pred = net_.forward(x, Mode::Train, steps);
   const T l = loss_->forward(pred, y, w);
   if (!std::isfinite(double(l)))

@@ -41,7 +41,7 @@ class Trainer {
  public:
   Trainer(Network<T>& net, std::unique_ptr<Loss<T>> loss, const TrainConfig& cfg);
 
-  T step(const Mat<T>& x, const Mat<T>& y, Index steps = 1, const Vec<T>* sample_weights = nullptr);
+  T step(const Mat<T>& x, const Mat<T>& y, Index steps = 1, const Mat<T>* weights = nullptr);  // nn/loss.h
   // Mean loss over all samples of (x, y), in batches of `batch` samples, Eval mode. y has one
   // column per sample or one per step.
   double evaluate(const Mat<T>& x, const Mat<T>& y, Index batch, Index steps = 1);

@@ -110,11 +110,11 @@ TEST_P(LossGrad, AllLosses) {
   const Index N = GetParam();
   const test::MatD pred = random_mat(9, N, 1), target = random_mat(9, N, 2);
   nn::Vec<double> ow = random_mat(9, 1, 3).col(0).cwiseAbs();
-  nn::Vec<double> sw = random_mat(N, 1, 4).col(0).cwiseAbs();
-  for (const char* name : {"mse", "weighted_mse", "l1", "mpjpe"}) {
-    for (bool weighted : {false, true}) {
+  const test::MatD sw = random_mat(1, N, 4).cwiseAbs(), ew = random_mat(9, N, 5).cwiseAbs();
+  for (const char* name : {"mse", "weighted_mse", "l1", "angular_mse", "mpjpe"}) {
+    for (int weighted : {0, 1, 2}) {
       auto loss = nn::make_loss<double>(name, ow);
-      const nn::Vec<double>* w = weighted ? &sw : nullptr;
+      const test::MatD* w = weighted == 1 ? &sw : weighted == 2 ? &ew : nullptr;
       loss->forward(pred, target, w);
       const test::MatD g = loss->grad();
       test::MatD num(9, N), p = pred;
@@ -127,7 +127,7 @@ TEST_P(LossGrad, AllLosses) {
         num.data()[i] = (lp - lm) / (2 * h);
       }
       const double e = (g - num).norm() / std::max(g.norm(), 1e-12);
-      EXPECT_LE(e, kTol) << name << (weighted ? " with sample weights" : "") << " batch " << N;
+      EXPECT_LE(e, kTol) << name << " weights " << weighted << " batch " << N;
     }
   }
 }
@@ -145,9 +145,20 @@ TEST(LossValues, MatchDefinitions) {
   nn::Vec<double> w(6);
   w << 2, 0, 0, 0, 0, 0;
   EXPECT_DOUBLE_EQ(nn::WeightedMSELoss<double>(w).forward(p, t), 2.0 * 1 / 12.0);
-  nn::Vec<double> sw(2);
+  test::MatD sw(1, 2);
   sw << 1, 0;  // second sample masked out
   EXPECT_DOUBLE_EQ(nn::MSELoss<double>().forward(p, t, &sw), (1 + 4 + 9) / 6.0);
+  test::MatD ew = test::MatD::Zero(6, 2);
+  ew(2, 0) = 1;  // only element (2, 0) = 3 counts
+  EXPECT_DOUBLE_EQ(nn::MSELoss<double>().forward(p, t, &ew), 9.0);
+  // Angles: 179 deg vs -179 deg is 2 deg apart.
+  test::MatD a(1, 1), b(1, 1);
+  a << 179 * M_PI / 180;
+  b << -179 * M_PI / 180;
+  EXPECT_NEAR(nn::AngularMSELoss<double>().forward(a, b), std::pow(2 * M_PI / 180, 2), 1e-12);
+  EXPECT_NEAR(nn::wrap_angle(3 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(nn::wrap_angle(-M_PI), M_PI, 1e-12);  // (-pi, pi]
+  EXPECT_NEAR(nn::wrap_angle(-3.5 * M_PI), 0.5 * M_PI, 1e-12);
 }
 
 TEST(LossValues, ShapeMismatchIsAnError) {
