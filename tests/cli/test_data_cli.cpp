@@ -218,8 +218,15 @@ TEST(DataCli, MarkerTableWithKeypointLabelsAndRealCameras) {
   std::string head, row;
   std::getline(csv, head);
   for (int i = 0; i <= 41; ++i) std::getline(csv, row);  // frame 41: inside the filled gap
-  EXPECT_EQ(head.substr(0, 52), "sequence,subject,action,frame,time,SpineBase_x,Spin");
-  EXPECT_EQ(row.find(",,"), std::string::npos) << row;  // the gap is filled (no empty cell for keypoints)
+  EXPECT_EQ(head.substr(0, 51), "sequence,subject,action,frame,time,SpineBase_x,Spin");
+  // the gap is filled: no empty keypoint cell (the label cells are empty: markers have no labels)
+  std::vector<std::string> cells;
+  {
+    std::istringstream rs(row);
+    for (std::string cell; std::getline(rs, cell, ',');) cells.push_back(cell);
+  }
+  ASSERT_GE(cells.size(), 5u + 72u) << row;
+  for (size_t i = 5; i < 5 + 72; ++i) EXPECT_FALSE(cells[i].empty()) << "cell " << i << " of " << row;
   // --map none needs the labels to be the keypoint names
   r = run_stickbot("data build " + tmp.file("k.trc") + " --map none --keypoints h36m17 --out " + tmp.file("h.h5"), tmp);
   expect_one_line_error(r, "unknown marker 'Hip'");
