@@ -16,5 +16,7 @@ void add_demo_command(CLI::App& app);
 void add_data_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
+void add_train_command(CLI::App& app);
+void add_eval_command(CLI::App& app);
 
 }  // namespace stickbot::cli

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   stickbot::cli::add_data_command(app);
   stickbot::cli::add_robot_command(app);
   stickbot::cli::add_retarget_command(app);
+  stickbot::cli::add_train_command(app);
+  stickbot::cli::add_eval_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

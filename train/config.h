@@ -1,0 +1,75 @@
+// train/config.h — a training recipe (configs/*.json): task, inputs, targets, augmentation,
+// network, loss, optimizer, schedule, batch, epochs, early stopping.
+//
+// JSON keys (all optional except task and network):
+//   "task": "rot" | "rot2d" | "lift"
+//       rot   window of 3D stick-figure keypoints (STONES-normalised) -> 8 limb twist angles
+//       rot2d window of 2D keypoints from one camera -> 8 limb twist angles
+//       lift  window of 2D keypoints from one camera -> 3D keypoints relative to the root joint
+//             in that camera's frame (metres), root excluded (Martinez et al. 2017)
+//   "window": frames per sample (the target is the last frame's); 1 = single frame
+//   "angles": "wrapped" (predict radians, angular MSE on wrapped differences) | "sincos"
+//             (predict sin and cos of each angle, MSE; decoded with atan2)
+//   "inputs": {"velocities": false (append x_t - x_{t-1}), "root_relative_2d": false (2D
+//             inputs minus the root keypoint; Martinez uses raw pixels), "scale": "none" |
+//             "torso" (3D inputs divided by the sequence's median torso length)}
+//   "mask":   {"jumps": true (ignore label frames next to a discontinuity), "singular": false
+//             (ignore arm labels where the elbow is nearly straight), "missing": true}
+//   "augment": {"mirror": false (swap left/right; twists change sign), "scale": [1, 1]
+//             (random size factor), "noise": 0 (Gaussian, metres for 3D / pixels for 2D),
+//             "yaw_deg": 0 (random rotation about the vertical axis, 3D inputs)}
+//   "network": an nn/builder.h architecture; the outermost "in" and the last layer's
+//             "out": "auto" are filled in from the data. Or {"martinez": {"width": 1024,
+//             "blocks": 2, "dropout": 0.5, "max_norm": 1, "batchnorm": true}}.
+//   "loss": "mse" | "l1" | "angular_mse" | "mpjpe" (default: angular_mse for wrapped angles,
+//           mse otherwise)
+//   "optimizer": nn/optim.h JSON; "schedule": nn/schedule.h JSON; "clip_grad_norm": 0
+//   "batch": 256, "epochs": 200, "early_stopping": {"patience": 10, "min_delta": 0}
+//   "normalise_outputs": true for lift (z-score targets from training statistics)
+//   "description": free text
+// Unknown keys are errors: a typo must not silently change a recipe.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "nn/optim.h"
+#include "nn/schedule.h"
+
+namespace stickbot::train {
+
+enum class Task { Rot, Rot2d, Lift };
+
+struct RunConfig {
+  Task task = Task::Rot;
+  int window = 1;
+  bool sincos = false;
+  bool velocities = false, root_relative_2d = false;
+  std::string scale = "none";
+  bool mask_jumps = true, mask_singular = false, mask_missing = true;
+  bool mirror = false;
+  double scale_min = 1, scale_max = 1, noise = 0, yaw_deg = 0;
+  nlohmann::json network;
+  std::string loss;
+  nn::OptimConfig optim;
+  nlohmann::json schedule = nlohmann::json::object();
+  double clip_grad_norm = 0;
+  int batch = 256, epochs = 200, patience = 10;
+  double min_delta = 0;
+  bool normalise_outputs = false;
+  std::string description;
+  nlohmann::json source;  // the JSON as given
+};
+
+// Throws std::invalid_argument naming `origin` (a file name) and the bad key or value.
+RunConfig parse_run_config(const nlohmann::json& j, const std::string& origin);
+RunConfig load_run_config(const std::string& path);  // a path, or a name in configs/
+nlohmann::json to_json(const RunConfig& c);
+
+std::string task_name(Task t);
+bool task_uses_cameras(Task t);
+
+// The network architecture for `in` features per frame and `out` outputs.
+nlohmann::json resolve_network(const RunConfig& c, long in, long out);
+
+}  // namespace stickbot::train

@@ -1,0 +1,95 @@
+// train/samples.h — training and evaluation samples from dataset sequences (data/dataset.h).
+//
+// A *stream* is the frames one model input sees in order: a sequence's 3D keypoints (rot), or
+// one camera's 2D view of a sequence (rot2d, lift: one stream per camera). A *sample* is a
+// frame of a stream; its input is the window of `window` frames ending there (frames before
+// the stream's start repeat the first frame, as nn::WindowedModel does at run time), its target
+// that frame's labels.
+//
+//   positions  P: dim x F, every stream's frames side by side (F = total frames); dim = K*3
+//              (rot: STONES-normalised keypoints, metres) or K*2 (pixels)
+//   targets    Y: out x F; rot/rot2d: 8 twist angles (radians) or 16 (sin, cos) values;
+//              lift: (K-1)*3 root-relative camera-frame coordinates (metres), root excluded
+//   weights    W: out x F, 0 where a label is masked (jump, missing, singular per config)
+//   samples    the frames whose whole window and target are finite
+// Features of a window (make_batch): per frame the positions, plus velocities when configured,
+// after augmentation; then z-scored with the training set's statistics.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "data/keypoint_set.h"
+#include "nn/rng.h"
+#include "nn/tensor.h"
+#include "train/config.h"
+
+namespace stickbot::train {
+
+struct SeqInfo {
+  std::string name, subject, action;
+};
+
+struct SampleSet {
+  Task task = Task::Rot;
+  int window = 1, dim = 0, out = 0;
+  bool sincos = false, velocities = false;
+  nn::Mat<float> P, Y, W;
+  // Per frame: stream, sequence, frame in sequence; for evaluation: raw twist (8), flexion (4),
+  // arm total twist (2), and the full root-relative 3D target in metres for lift.
+  std::vector<int> frame_stream, frame_seq, frame_index;
+  nn::Mat<float> twist, flexion, arm_total_twist;
+  // Per stream: first global frame, camera principal point x (for 2D mirroring), camera name.
+  std::vector<int64_t> stream_start;
+  std::vector<double> stream_cx;
+  std::vector<std::string> stream_camera;
+  std::vector<SeqInfo> seqs;
+  std::vector<int64_t> samples;  // global frame indices usable as samples
+  long dropped_nonfinite = 0;    // frames dropped for NaN inputs or targets
+  std::vector<std::string> keypoint_names, limb_names;
+  data::KeypointSet set;
+  int root = -1;                 // keypoint excluded from lift targets (-1: none)
+
+  int64_t frames() const { return P.cols(); }
+  int features_per_frame() const { return velocities ? 2 * dim : dim; }
+};
+
+struct SampleFilter {
+  std::vector<std::string> subjects;  // empty = all
+};
+
+// Reads every sequence of the given subjects from the datasets. Errors: unknown subjects (the
+// message lists the available ones), a dataset without the labels or cameras the task needs,
+// different keypoint sets across files, no samples left.
+SampleSet load_samples(const std::vector<std::string>& datasets, const std::vector<std::string>& subjects,
+                       const RunConfig& cfg);
+
+// Subjects present in the datasets.
+std::vector<std::string> dataset_subjects(const std::vector<std::string>& datasets);
+
+// Per-feature z-score statistics of a set's window features (over its samples).
+struct Normaliser {
+  nn::Vec<float> in_mean, in_std, out_mean, out_std;  // out_* empty = outputs not normalised
+  static Normaliser fit(const SampleSet& s, bool outputs);
+  void apply_inputs(nn::Mat<float>& x) const;
+  void apply_outputs(nn::Mat<float>& y) const;
+  void invert_outputs(nn::Mat<float>& y) const;
+};
+
+struct Augment {
+  bool mirror = false;
+  double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0;
+  bool any() const { return mirror || scale_min != 1 || scale_max != 1 || noise > 0 || yaw_rad > 0; }
+};
+Augment augment_from(const RunConfig& c);
+
+// Gathers samples idx[0..n) into x (features x n*window, normalised), y (out x n) and w
+// (out x n). `aug` and `rng` may be null (evaluation). Buffers are resized only when n changes.
+void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, int64_t n, const Augment* aug,
+                nn::Rng* rng, nn::Mat<float>& x, nn::Mat<float>& y, nn::Mat<float>& w);
+
+// Decodes network outputs (after invert_outputs) into angles (8 x n) for rot tasks.
+nn::Mat<float> decode_angles(const SampleSet& s, const nn::Mat<float>& out);
+
+}  // namespace stickbot::train
