@@ -16,6 +16,7 @@ void add_demo_command(CLI::App& app);
 void add_data_command(CLI::App& app);
 void add_robot_command(CLI::App& app);
 void add_retarget_command(CLI::App& app);
+void add_data_generate_command(CLI::App& app);  // after add_data_command
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   stickbot::cli::add_data_command(app);
   stickbot::cli::add_robot_command(app);
   stickbot::cli::add_retarget_command(app);
+  stickbot::cli::add_data_generate_command(app);
   stickbot::cli::add_train_command(app);
   stickbot::cli::add_eval_command(app);
   try {
