@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 #include <thread>
+#include <time.h>
 
 #include "cli/bench_json.h"
 #include "cli/commands.h"
@@ -82,8 +83,15 @@ IkTasks wholebody_tasks(const RobotModel& m) {
 struct RunStats {
   long long frames = 0;
   double seconds = 0, err = 0;
-  std::vector<double> frame_us;
+  std::vector<double> frame_us, frame_cpu_us;
 };
+
+// CPU time of this thread (excludes time the OS ran other processes: the machine is shared).
+double thread_cpu_us() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
 
 RunStats run_sequence(const RobotModel& m, const Sequence& seq, double seconds, bool record) {
   IkSettings s;
@@ -99,8 +107,12 @@ RunStats run_sequence(const RobotModel& m, const Sequence& seq, double seconds, 
     for (size_t f = 0; f < seq.targets.size(); ++f) {
       for (size_t k = 0; k < tasks.positions.size(); ++k) tasks.positions[k].target = seq.targets[f][k];
       const auto a = clock_type::now();
+      const double c = record ? thread_cpu_us() : 0.0;
       ik.solve(tasks, st);
-      if (record) r.frame_us.push_back(std::chrono::duration<double, std::micro>(clock_type::now() - a).count());
+      if (record) {
+        r.frame_us.push_back(std::chrono::duration<double, std::micro>(clock_type::now() - a).count());
+        r.frame_cpu_us.push_back(thread_cpu_us() - c);
+      }
       ++r.frames;
     }
     r.seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
@@ -129,6 +141,9 @@ void bench_wholebody(const BenchIkOptions& o) {
     print_bench({"case", "g1_wholebody", "frames_per_s", 1, double(r.frames) / r.seconds, 1, e}, o.json);
     print_bench({"case", "g1_wholebody", "frame_us_p50", 1, percentile(r.frame_us, 0.5), 1, e}, o.json);
     print_bench({"case", "g1_wholebody", "frame_us_p99", 1, percentile(r.frame_us, 0.99), 1, e}, o.json);
+    print_bench({"case", "g1_wholebody", "frame_cpu_us_p50", 1, percentile(r.frame_cpu_us, 0.5), 1, e}, o.json);
+    print_bench({"case", "g1_wholebody", "frame_cpu_us_p99", 1, percentile(r.frame_cpu_us, 0.99), 1, e}, o.json);
+    print_bench({"case", "g1_wholebody", "frame_cpu_us_max", 1, percentile(r.frame_cpu_us, 1.0), 1, e}, o.json);
   }
   if (o.threads > 1) {
     // independent clips on independent solvers (one RobotData per thread, shared RobotModel)

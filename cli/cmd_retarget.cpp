@@ -26,7 +26,7 @@ using namespace stickbot::infer;
 struct RetargetCliOptions {
   std::string input, asf, sequence, robot, map, out, format = "unitree-csv", metrics, scaling;
   bool auto_map = false, offline = false, json = false, no_balance = false;
-  double fps = 30, input_fps = 120;
+  double fps = 30, input_fps = 120, balance_weight = -1;
   int calib_frame = 0;
 };
 
@@ -66,6 +66,7 @@ void run(const RetargetCliOptions& o) {
   }
   if (!o.scaling.empty()) map.scaling = parse_scaling(o.scaling);
   if (o.no_balance) map.balance = false;
+  if (o.balance_weight >= 0) map.balance_weight = o.balance_weight;
   model = load_urdf_file(spec.urdf, {map.floating_base});
   map.bind(model);
   const TrajectoryFormat format = parse_trajectory_format(o.format);
@@ -113,6 +114,7 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_option("--calib-frame", o->calib_frame, "frame (at --fps) used for scaling calibration");
   cmd->add_option("--scaling", o->scaling, "override the map: per_limb | height | shoulder_width | none");
   cmd->add_flag("--no-balance", o->no_balance, "disable the CoM support-polygon correction");
+  cmd->add_option("--balance-weight", o->balance_weight, "override the map's CoM correction weight");
   cmd->add_option("--out", o->out, "trajectory file (written whole or not at all)");
   cmd->add_option("--format", o->format, "unitree-csv | csv | json | h5")
       ->check(CLI::IsMember({"unitree-csv", "csv", "json", "h5"}));

@@ -1,6 +1,7 @@
 #include "infer/ik/box_qp.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cassert>
 #include <limits>
 
@@ -65,8 +66,13 @@ int BoxQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen
     // KKT: pinned variables must be held by their bound (gradient pushes outwards).
     grad_.noalias() = H * x;  // (H * x - g in one expression would allocate a temporary)
     grad_ -= g;
+    // The gradient is only as exact as the Cholesky solve: judge it relative to the problem's
+    // scale (contact weights make H span ~10 orders of magnitude), or pinning and releasing
+    // would cycle on round-off until the iteration limit.
+    double scale = 1;
+    for (int i = 0; i < n_; ++i) scale = std::max({scale, std::abs(g[i]), std::abs(H(i, i) * x[i])});
     int release = -1;
-    double worst = 1e-12;
+    double worst = 1e-9 * scale;
     for (int i = 0; i < n_; ++i) {
       if (!state_[i] || lo[i] == hi[i]) continue;
       const double push = state_[i] < 0 ? -grad_[i] : grad_[i];  // > 0: wants to move inside

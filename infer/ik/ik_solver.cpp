@@ -58,8 +58,8 @@ void IkSolver::accumulate(const Eigen::MatrixXd& A, const Eigen::VectorXd& e, do
 
 void IkSolver::bounds(const IkTasks& tasks, const IkState& state) {
   const int b = model_.base_dofs();
-  lo_.head(b).setConstant(-kUnbounded);
-  hi_.head(b).setConstant(kUnbounded);
+  lo_.head(b).setConstant(-settings_.max_step);
+  hi_.head(b).setConstant(settings_.max_step);
   const double m = settings_.limit_margin;
   for (int i = 0; i < model_.nq(); ++i) {
     const Joint& j = model_.joints[i];
@@ -72,18 +72,24 @@ void IkSolver::bounds(const IkTasks& tasks, const IkState& state) {
       if (lo > hi) lo = hi = std::clamp(prev_.q[i], lo, hi);  // unreachable when prev is feasible
     }
     if (!tasks.locked.empty() && tasks.locked[i]) lo = hi = std::clamp(tasks.posture[i], lo, hi);
-    // the current iterate is feasible; keep 0 inside for numerical safety
-    lo_[b + i] = std::min(lo - state.q[i], 0.0);
-    hi_[b + i] = std::max(hi - state.q[i], 0.0);
+    // the current iterate is feasible; keep 0 inside for numerical safety. The trust region
+    // (max_step) keeps each Gauss-Newton step where the linearisation holds, so held feet do
+    // not slide through the second-order error of large joint steps.
+    lo_[b + i] = std::max(std::min(lo - state.q[i], 0.0), -settings_.max_step);
+    hi_[b + i] = std::min(std::max(hi - state.q[i], 0.0), settings_.max_step);
     if (!tasks.locked.empty() && tasks.locked[i]) lo_[b + i] = hi_[b + i] = lo - state.q[i];
   }
 }
 
 void IkSolver::build_support(const IkTasks& tasks, SupportPolygon& polygon) const {
   polygon.clear();
+  // An anchored foot supports where it is held (its anchors), not where the current iterate
+  // has it: otherwise pulling the CoM would drag the feet and their polygon along with it.
   for (const ContactTask& c : tasks.contacts) {
     if (!c.in_contact) continue;
-    for (const Eigen::Vector3d& s : c.sole_points) polygon.add(data_.link_pose[c.link].act(s).head<2>());
+    for (size_t k = 0; k < c.sole_points.size(); ++k)
+      polygon.add(c.anchored ? Eigen::Vector2d(c.anchors[k].head<2>())
+                             : Eigen::Vector2d(data_.link_pose[c.link].act(c.sole_points[k]).head<2>()));
   }
   polygon.build();
 }
@@ -138,8 +144,18 @@ IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
   bool balance_on = false;
   Eigen::Vector2d com_target = Eigen::Vector2d::Zero();
   const int iterations = first_frame ? std::max(settings_.max_iterations, settings_.first_frame_iterations) : settings_.max_iterations;
-  for (int it = 0; it < iterations; ++it) {
+  // Balance is a one-sided condition: the CoM term is added only in iterations that start with
+  // the CoM outside the shrunk region; if the last regular iteration still ends outside, up to
+  // `balance_extra_iterations` more are run (the margin gives hysteresis against chattering).
+  for (int it = 0; it < iterations + settings_.balance_extra_iterations; ++it) {
     if (it > 0) forward_kinematics(model_, data_, state.base, state.q);
+    double balance_margin_now = 1;
+    Eigen::Vector2d balance_target = Eigen::Vector2d::Zero();
+    if (settings_.balance && !tasks.contacts.empty()) {
+      center_of_mass(model_, data_);
+      balance_margin_now = balance_check(tasks, balance_target);
+    }
+    if (it >= iterations && !(balance_margin_now < -settings_.balance_margin)) break;  // extra only while outside the polygon
     H_.setZero();
     g_.setZero();
     for (const PositionTask& t : tasks.positions) {
@@ -176,14 +192,13 @@ IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
         }
       }
     }
-    if (settings_.balance && !tasks.contacts.empty()) {
-      center_of_mass(model_, data_);
-      Eigen::Vector2d target;
-      const double m = balance_check(tasks, target);
-      if (m < 0 || balance_on) {
+    // Once the CoM has been outside in this frame the term stays on (holding the CoM where it
+    // is once inside): switching it off again lets tracking pull it straight back out, and the
+    // iterations oscillate instead of converging.
+    if (balance_margin_now < 0 || (balance_on && settings_.balance && !tasks.contacts.empty())) {
+      {
         balance_on = true;
-        if (m < 0) com_target = target;
-        else com_target = data_.com.head<2>();  // inside now: hold it there for this frame
+        com_target = balance_margin_now < 0 ? balance_target : Eigen::Vector2d(data_.com.head<2>());
         com_jacobian(model_, data_, J3_);
         const Eigen::Vector2d e = com_target - data_.com.head<2>();
         H_.noalias() += settings_.balance_weight * J3_.topRows<2>().transpose() * J3_.topRows<2>();

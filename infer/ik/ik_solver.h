@@ -43,13 +43,15 @@ struct IkSettings {
   double velocity_scale = 0.95;   // fraction of the URDF velocity limit allowed
   bool enforce_velocity = true;
   double limit_margin = 1e-6;     // keep strictly inside position limits (rad or m)
+  double max_step = 0.2;          // trust region per Gauss-Newton step (rad, m, base rad)
   // balance
   bool balance = false;
   bool inscribed_circle = false;
   double balance_margin = 0.01;   // m inside the polygon edge
-  double balance_weight = 1000;
-  double contact_weight = 50;
-  double floor_weight = 100;
+  double balance_weight = 1e3;
+  int balance_extra_iterations = 4;  // more GN steps while the CoM is still outside the polygon
+  double contact_weight = 1e6;  // contacts dominate: balance must move the body over the feet, not slide them
+  double floor_weight = 1e6;
 };
 
 struct IkReport {

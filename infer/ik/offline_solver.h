@@ -29,13 +29,13 @@ struct OfflineSettings {
   double acceleration_weight = 0.005;
   double damping = 1e-4;
   double posture_weight = 1e-3;
-  double contact_weight = 50;
-  double floor_weight = 100;
+  double contact_weight = 1e6;
+  double floor_weight = 1e6;
   double dt = 1.0 / 30;
   double velocity_scale = 0.95;
   bool balance = false;
   double balance_margin = 0.01;
-  double balance_weight = 100;
+  double balance_weight = 1e3;
 };
 
 // tasks: the task layout (links, local points, weights, sole points, posture, locked) of the

@@ -66,7 +66,7 @@ nlohmann::json compute_metrics(const RobotModel& m, const IkTasks& tasks, const 
       any = true;
       for (const auto& sp : tasks.contacts[c].sole_points) poly.add(d.link_pose[tasks.contacts[c].link].act(sp).head<2>());
     }
-    if (any && !std::isnan(rec.com_margin[t])) {
+    if (any) {  // a property of the result, whether or not the solver enforced balance
       poly.build();
       center_of_mass(m, d);
       const double mg = poly.margin(d.com.head<2>());

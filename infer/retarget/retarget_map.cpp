@@ -189,6 +189,7 @@ RetargetMap parse_map(const json& j, const std::string& source) {
     m.balance = flag(b, "enabled", true, source, "balance");
     m.inscribed_circle = flag(b, "inscribed_circle", false, source, "balance");
     m.balance_margin = num(b, "margin", m.balance_margin, source, "balance");
+    m.balance_weight = num(b, "weight", m.balance_weight, source, "balance");
     m.contact_height = num(b, "contact_height", m.contact_height, source, "balance");
     m.contact_speed = num(b, "contact_speed", m.contact_speed, source, "balance");
   }
@@ -265,7 +266,7 @@ nlohmann::json RetargetMap::to_json() const {
   }
   j["locked"] = locked;
   j["posture"] = {{"weight", posture_weight}, {"joints", posture}};
-  j["balance"] = {{"enabled", balance}, {"inscribed_circle", inscribed_circle}, {"margin", balance_margin},
+  j["balance"] = {{"enabled", balance}, {"inscribed_circle", inscribed_circle}, {"margin", balance_margin}, {"weight", balance_weight},
                   {"contact_height", contact_height}, {"contact_speed", contact_speed}};
   j["ik"] = {{"temporal_weight", temporal_weight}, {"damping", damping}, {"iterations", iterations}};
   return j;

@@ -73,6 +73,7 @@ struct RetargetMap {
   bool balance = false;
   bool inscribed_circle = false;
   double balance_margin = 0.01;
+  double balance_weight = 1e3;   // CoM pull when outside (contacts: 1e6, keypoints ~1)
   double contact_height = 0.03;   // m above the foot keypoint's lowest height (human scale)
   double contact_speed = 0.35;    // m/s horizontal
   double temporal_weight = 1e-3;

@@ -21,6 +21,7 @@ IkSettings settings_from_map(const RetargetMap& map, double fps) {
   s.balance = map.balance;
   s.inscribed_circle = map.inscribed_circle;
   s.balance_margin = map.balance_margin;
+  s.balance_weight = map.balance_weight;
   return s;
 }
 
@@ -207,6 +208,7 @@ RetargetResult retarget_sequence(const RobotModel& model, const RetargetMap& map
     os.posture_weight = m.posture_weight;
     os.balance = m.balance;
     os.balance_margin = m.balance_margin;
+    os.balance_weight = m.balance_weight;
     offline_refine(model, r.tasks(), rec, os, tr);
   }
   out.seconds = std::chrono::duration<double>(clock::now() - start).count();

@@ -3,7 +3,9 @@
 // random configurations (authored origins are rounded to 0.1 mm), total mass within 1%.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+#include <tuple>
 
 #include "infer/kinematics/forward_kinematics.h"
 #include "infer/robot/robot_library.h"
@@ -53,7 +55,7 @@ void compare(const RobotModel& a, const RobotModel& r, double mass_tol) {
 }  // namespace
 
 TEST(AuthoredRobots, LoadWithoutShared) {
-  for (const std::string& name : {"g1", "g1_23dof", "h1", "nao"}) {
+  for (const std::string& name : {"g1", "g1_23dof", "h1", "nao", "pepper"}) {
     SCOPED_TRACE(name);
     const RobotModel m = load_robot(name, true);
     EXPECT_GT(m.nq(), 18);
@@ -68,9 +70,31 @@ TEST(AuthoredRobots, MatchTheRealUrdfs) {
                                    {"g1_23dof", "robots/unitree_g1/g1_23dof_rev_1_0.urdf", 0.01},
                                    {"h1", "robots/unitree_h1/h1.urdf", 0.01},
                                    // fingers (0.1 kg) are not authored: the grippers are one joint each
-                                   {"nao", "robots/nao/nao_V50_rhand_fix.urdf", 0.03}};
+                                   {"nao", "robots/nao/nao_V50_rhand_fix.urdf", 0.03},
+                                   // fingers are not authored (their mass is ~1% of Pepper's)
+                                   {"pepper", "robots/pepper/pepper_1.0.urdf", 0.02}};
   for (const Pair& p : pairs) {
     SCOPED_TRACE(p.authored);
     compare(load_robot(p.authored, false), load_urdf_file(shared + "/" + p.real), p.mass_tolerance);
   }
+}
+
+// Pepper's arm against the MDH table of the Pepper thesis (Table 4.1, mm): shoulder at
+// d = -57, r = +-149.76, b = 86.82 from the torso frame; upper arm r = 181.2 with a 15 mm elbow
+// offset (d); forearm r = 150 (joint 10's d = 23.6 is the offset of the tilted wrist frame).
+TEST(AuthoredRobots, PepperArmMatchesTheMdhTable) {
+  const RobotModel m = load_robot("pepper", false);
+  RobotData d(m);
+  forward_kinematics(m, d, Pose{}, Eigen::VectorXd::Zero(m.nq()));
+  auto p = [&](const char* l) { return d.link_pose[m.require_link(l)].p; };
+  const Eigen::Vector3d torso = p("torso");
+  for (const auto& [sh, el, wr, side] : {std::tuple{"LShoulder", "LElbow", "l_wrist", 1.0}, std::tuple{"RShoulder", "RElbow", "r_wrist", -1.0}}) {
+    const Eigen::Vector3d s = p(sh) - torso;
+    EXPECT_NEAR(s.x(), -0.057, 1e-3);
+    EXPECT_NEAR(s.y(), side * 0.14976, 1e-3);
+    EXPECT_NEAR(s.z(), 0.08682, 1e-3);
+    EXPECT_NEAR((p(el) - p(sh)).norm(), std::hypot(0.1812, 0.015), 1e-3);
+    EXPECT_NEAR((p(wr) - p(el)).norm(), 0.150, 1e-3);
+  }
+  EXPECT_EQ(m.joint_index("LWristYaw") - m.joint_index("LShoulderPitch"), 4);  // 5 arm DoF
 }

@@ -236,8 +236,15 @@ TEST(IkSolver, BalanceKeepsComOverTheFeet) {
   }
   t.floor_z = 0;
   ik.solve(t, st);  // first frame: the feet touch down and are anchored where they stand
-  // ask the torso to lean 25 cm forward: without balance the CoM leaves the feet
-  t.positions[0].target += Eigen::Vector3d(0.25, 0, -0.05);
+  {
+    RobotData d0(m);
+    forward_kinematics(m, d0, st.base, st.q);
+    for (const ContactTask& c : t.contacts)
+      for (size_t k = 0; k < c.sole_points.size(); ++k)
+        ASSERT_LT((d0.link_pose[c.link].act(c.sole_points[k]) - c.anchors[k]).norm(), 1e-3) << "first frame: feet not on the floor";
+  }
+  // ask the torso to lean 15 cm forward: without balance the CoM leaves the feet
+  t.positions[0].target += Eigen::Vector3d(0.15, 0, -0.05);
   IkState free_state = st;
   {
     IkSettings s2 = s;
@@ -245,9 +252,9 @@ TEST(IkSolver, BalanceKeepsComOverTheFeet) {
     IkSolver free_ik(m, s2);
     IkTasks t2 = t;
     IkState start = free_state;
-    t2.positions[0].target -= Eigen::Vector3d(0.25, 0, -0.05);
+    t2.positions[0].target -= Eigen::Vector3d(0.15, 0, -0.05);
     free_ik.solve(t2, start);  // anchor, as above
-    t2.positions[0].target += Eigen::Vector3d(0.25, 0, -0.05);
+    t2.positions[0].target += Eigen::Vector3d(0.15, 0, -0.05);
     free_state = start;
     free_ik.solve(t2, free_state);
     RobotData d(m);

@@ -285,3 +285,21 @@ TEST(HumanMotionIo, JsonRoundTripAndNullIsNaN) {
   { std::ofstream(path) << R"({"fps": 30, "names": ["pelvis"], "positions": [[[0, 0, 1]], [[0, null, 1]]]})"; }
   EXPECT_THROW(read_human_motion_json(path).validate(), std::invalid_argument);
 }
+
+TEST(RetargetMap, EveryShippedMapBindsToItsAuthoredRobot) {
+  for (const std::string& name : {"g1_29dof", "h1", "nao", "pepper"}) {
+    SCOPED_TRACE(name);
+    const RobotSpec spec = resolve_robot(name);
+    ASSERT_FALSE(spec.map.empty());
+    RetargetMap map = load_map_file(spec.map);
+    const RobotModel m = load_urdf_file(spec.urdf, {map.floating_base});
+    EXPECT_NO_THROW(map.bind(m));
+    // and runs on a synthetic standing human made of the map's own rest points
+    map.bind(m);
+    const HumanMotion h = human_from_robot(m, map, 5, 0.0);
+    const RetargetResult r = retarget_sequence(m, map, h, RetargetOptions{});
+    Retargeter layout(m, map, h.names, h.twist_names, 30);
+    const auto mt = compute_metrics(m, layout.tasks(), r.record, r.trajectory, r.seconds);
+    EXPECT_LT(mt["keypoint_err_m_mean"].get<double>(), 0.01) << mt.dump();
+  }
+}

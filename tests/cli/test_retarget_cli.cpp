@@ -1,0 +1,178 @@
+// End to end: `stickbot retarget` on a synthetic keypoint clip (every output format, metrics),
+// on a real HDM05 clip when ../shared is there, and bad input -> exit code 2, no output file.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/common/paths.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct RetargetCliRun {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::string dir() {
+  const fs::path p = fs::temp_directory_path() / ("stickbot-cli-retarget-" + std::to_string(::getpid()));
+  fs::create_directories(p);
+  return p.string();
+}
+
+RetargetCliRun run_retarget(const std::string& args) {
+  const std::string o = dir() + "/stdout.txt", e = dir() + "/stderr.txt";
+  const int st = std::system((stickbot::test::binary_dir() + "/stickbot " + args + " > " + o + " 2> " + e + " < /dev/null").c_str());
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+}
+
+// A 1.75 m stick figure standing, swinging both arms forward and up over 2 s at 30 fps.
+json synthetic_clip(int frames, bool with_nan = false) {
+  const std::vector<std::string> names = {"pelvis", "chest", "neck", "head", "l_shoulder", "r_shoulder", "l_elbow",
+                                          "r_elbow", "l_wrist", "r_wrist", "l_hand", "r_hand", "l_hip", "r_hip",
+                                          "l_knee", "r_knee", "l_ankle", "r_ankle", "l_toe", "r_toe"};
+  json j = {{"fps", 30}, {"names", names}, {"positions", json::array()}};
+  for (int t = 0; t < frames; ++t) {
+    const double a = 1.2 * (0.5 - 0.5 * std::cos(M_PI * t / (frames - 1)));  // 0 -> 1.2 rad
+    std::vector<Eigen::Vector3d> p;
+    p.push_back({0, 0, 0.95});
+    p.push_back({0, 0, 1.30});
+    p.push_back({0, 0, 1.47});
+    p.push_back({0, 0, 1.60});
+    for (double s : {1.0, -1.0}) p.push_back({0, s * 0.18, 1.40});
+    auto arm = [&](double s, double len) {
+      return Eigen::Vector3d(len * std::sin(a), s * 0.18, 1.40 - len * std::cos(a));
+    };
+    for (double s : {1.0, -1.0}) p.push_back(arm(s, 0.28));
+    for (double s : {1.0, -1.0}) p.push_back(arm(s, 0.53));
+    for (double s : {1.0, -1.0}) p.push_back(arm(s, 0.61));
+    for (double s : {1.0, -1.0}) p.push_back({0, s * 0.09, 0.90});
+    for (double s : {1.0, -1.0}) p.push_back({0.01, s * 0.09, 0.50});
+    for (double s : {1.0, -1.0}) p.push_back({0, s * 0.09, 0.08});
+    for (double s : {1.0, -1.0}) p.push_back({0.14, s * 0.09, 0.02});
+    json row = json::array();
+    for (const auto& v : p) row.push_back({v.x(), v.y(), v.z()});
+    if (with_nan && t == frames / 2) row[8][1] = nullptr;
+    j["positions"].push_back(row);
+  }
+  return j;
+}
+
+std::string write_clip(const std::string& name, const json& j) {
+  const std::string p = dir() + "/" + name;
+  std::ofstream(p) << j.dump();
+  return p;
+}
+
+int count_lines(const std::string& s) { return int(std::count(s.begin(), s.end(), '\n')); }
+
+}  // namespace
+
+TEST(RetargetCli, SyntheticClipToG1InEveryFormat) {
+  const std::string clip = write_clip("wave.json", synthetic_clip(60));
+  const std::string out = dir() + "/wave.csv", metrics = dir() + "/wave.metrics.json";
+  const RetargetCliRun r = run_retarget("retarget --input " + clip + " --robot g1 --fps 30 --out " + out +
+                                        " --format unitree-csv --metrics " + metrics + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = slurp(out);
+  ASSERT_EQ(count_lines(csv), 60);
+  const std::string first = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(std::count(first.begin(), first.end(), ','), 7 + 29 - 1);
+  const json m = json::parse(slurp(metrics));
+  const json s = json::parse(r.out);
+  for (const char* k : {"keypoint_err_m_mean", "hand_err_m_mean", "limit_violations", "velocity_violations",
+                        "com_inside_support_share", "jerk_mean", "frames_per_s", "solve_us_p99", "per_keypoint_err_m"}) {
+    EXPECT_TRUE(m.contains(k)) << k;
+    EXPECT_TRUE(s.contains(k)) << k;
+  }
+  EXPECT_EQ(m["limit_violations"], 0);
+  EXPECT_EQ(m["velocity_violations"], 0);
+  EXPECT_LT(m["hand_err_m_mean"].get<double>(), 0.03) << m.dump();
+  EXPECT_GE(m["com_inside_support_share"].get<double>(), 0.99);
+  for (const std::string f : {"csv", "json", "h5"}) {
+    const std::string o = dir() + "/wave_out." + f;
+    const RetargetCliRun k = run_retarget("retarget --input " + clip + " --robot g1 --out " + o + " --format " + f);
+    ASSERT_EQ(k.code, 0) << k.err;
+    EXPECT_TRUE(fs::exists(o)) << f;
+  }
+  EXPECT_EQ(count_lines(slurp(dir() + "/wave_out.csv")), 61);  // header + frames
+  EXPECT_EQ(json::parse(slurp(dir() + "/wave_out.json"))["joint_pos"].size(), 60u);
+}
+
+TEST(RetargetCli, AutoMapAndOfflineRun) {
+  const std::string clip = write_clip("wave2.json", synthetic_clip(45));
+  for (const std::string extra : {"--auto-map", "--offline"}) {
+    const RetargetCliRun r = run_retarget("retarget --input " + clip + " --robot g1 " + extra + " --json");
+    ASSERT_EQ(r.code, 0) << extra << ": " << r.err;
+    const json m = json::parse(r.out);
+    EXPECT_EQ(m["limit_violations"], 0) << extra;
+    EXPECT_EQ(m["velocity_violations"], 0) << extra;
+  }
+}
+
+TEST(RetargetCli, BadInputExitsTwoAndWritesNothing) {
+  const std::string good = write_clip("good.json", synthetic_clip(10));
+  const std::string out = dir() + "/never.csv";
+  fs::remove(out);
+  // a clip with a NaN (null) frame
+  RetargetCliRun r = run_retarget("retarget --input " + write_clip("nan.json", synthetic_clip(10, true)) +
+                                  " --robot g1 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("frame 5 keypoint 'l_wrist' is not finite"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // a map naming an unknown link
+  json map = json::parse(slurp(stickbot::test::fixture("../../models/retarget/g1_29dof.map.json")));
+  map["positions"][4]["link"] = "left_tentacle_link";
+  const std::string bad_map = write_clip("bad.map.json", map);
+  r = run_retarget("retarget --input " + good + " --robot g1 --map " + bad_map + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.map.json: positions[4].link: 'left_tentacle_link' is not a link"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // a URDF with no joints
+  { std::ofstream(dir() + "/empty.urdf") << R"(<robot name="e"><link name="a"/></robot>)"; }
+  r = run_retarget("retarget --input " + good + " --robot " + dir() + "/empty.urdf --auto-map --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("empty.urdf: URDF has no movable joints"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // a map missing a required keypoint of the input
+  json clip = synthetic_clip(10);
+  clip["names"][8] = "left_wrist_renamed";
+  r = run_retarget("retarget --input " + write_clip("renamed.json", clip) + " --robot g1 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("needs keypoint 'l_wrist'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // unknown input type
+  r = run_retarget("retarget --input " + dir() + "/x.txt --robot g1 --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(RetargetCli, Hdm05ArmClipOnG1MeetsTheTrackingGoals) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  const std::string S = shared + "/data/hdm05";
+  const RetargetCliRun r = run_retarget("retarget --input " + S + "/amc/HDM_bd_grabHighR_001_120.amc --asf " + S +
+                                        "/asf/HDM_bd.asf --robot g1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json m = json::parse(r.out);
+  EXPECT_LT(m["hand_err_m_mean"].get<double>(), 0.03) << m.dump();
+  EXPECT_LT(m["keypoint_err_m_mean"].get<double>(), 0.05) << m.dump();
+  EXPECT_EQ(m["limit_violations"], 0);
+  EXPECT_EQ(m["velocity_violations"], 0);
+  EXPECT_GE(m["com_inside_support_share"].get<double>(), 0.99);
+}
