@@ -200,7 +200,10 @@ IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
         balance_on = true;
         com_target = balance_margin_now < 0 ? balance_target : Eigen::Vector2d(data_.com.head<2>());
         com_jacobian(model_, data_, J3_);
-        const Eigen::Vector2d e = com_target - data_.com.head<2>();
+        // at most max_com_step per iteration: when the region is too small to reach (a narrow
+        // single foot) the correction degrades gracefully instead of wrecking the pose
+        Eigen::Vector2d e = com_target - data_.com.head<2>();
+        if (e.norm() > settings_.max_com_step) e *= settings_.max_com_step / e.norm();
         H_.noalias() += settings_.balance_weight * J3_.topRows<2>().transpose() * J3_.topRows<2>();
         g_.noalias() += settings_.balance_weight * J3_.topRows<2>().transpose() * e;
       }

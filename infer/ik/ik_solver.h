@@ -49,7 +49,8 @@ struct IkSettings {
   bool inscribed_circle = false;
   double balance_margin = 0.01;   // m inside the polygon edge
   double balance_weight = 1e3;
-  int balance_extra_iterations = 4;  // more GN steps while the CoM is still outside the polygon
+  int balance_extra_iterations = 4;
+  double max_com_step = 0.02;     // m of CoM correction per iteration
   double contact_weight = 1e6;  // contacts dominate: balance must move the body over the feet, not slide them
   double floor_weight = 1e6;
 };
