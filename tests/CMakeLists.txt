@@ -2,7 +2,8 @@
 # Tests that need ../shared (real mocap and robots) skip with a message when it is absent.
 include(GoogleTest)
 
-add_library(stickbot_test_common STATIC common/paths.cpp common/alloc_counter.cpp)
+add_library(stickbot_test_common STATIC common/paths.cpp common/alloc_counter.cpp common/temp_dir.cpp
+            common/cli_run.cpp)
 target_include_directories(stickbot_test_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(stickbot_test_common PUBLIC GTest::gtest)
 target_compile_definitions(stickbot_test_common PRIVATE

@@ -168,7 +168,7 @@ TrainResult train_run(const TrainOptions& o) {
   double best = std::nan("");
   if (o.resume && fs::exists(last_path)) {
     nn::LoadedModelInfo info = nn::read_model_info(last_path);
-    if (info.architecture != arch) throw std::invalid_argument(last_path + ": the network differs from the config; cannot resume");
+    if (info.architecture != net.architecture()) throw std::invalid_argument(last_path + ": the network differs from the config; cannot resume");
     nn::load_state_dict(net, last_path);
     for (auto& [name, vec] : trainer.optimizer().state()) {
       auto it = info.arrays.find("optim_" + name);
@@ -209,6 +209,7 @@ TrainResult train_run(const TrainOptions& o) {
   for (; epoch <= cfg.epochs && !stop; ++epoch) {
     // The epoch's shuffle and augmentation draw from (seed, epoch): a resumed run repeats them.
     nn::Rng rng(nn::splitmix64(o.seed * 0x9E37ULL + uint64_t(epoch)));
+    order = tr.samples;  // each epoch's order depends on the epoch alone, not on the previous ones
     for (size_t i = order.size() - 1; i > 0; --i) std::swap(order[i], order[size_t(rng.below(i + 1))]);
     const auto e0 = clock_type::now();
     double loss_sum = 0;

@@ -9,9 +9,11 @@
 
 #include "nn/builder.h"
 #include "nn/model_io.h"
+#include "tests/common/temp_dir.h"
 #include "tests/nn/gradcheck.h"
 
 using namespace stickbot;
+using stickbot::test::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
@@ -21,16 +23,6 @@ nn::MartinezSpec small() {
   s.in = 6; s.out = 9; s.width = 16; s.blocks = 2; s.dropout = 0.25;
   return s;
 }
-
-struct TempDir {
-  fs::path path;
-  TempDir() : path(fs::temp_directory_path() / ("stickbot_io_" + std::to_string(::getpid()) + "_" +
-                                                std::to_string(reinterpret_cast<uintptr_t>(this)))) {
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& n) const { return (path / n).string(); }
-};
 
 std::string error_of(const std::function<void()>& f) {
   try { f(); } catch (const std::exception& e) { return e.what(); }
@@ -166,7 +158,7 @@ TEST(ModelIO, FailedWriteLeavesNothing) {
   nn::Network<float> net(nn::martinez_architecture(small()), 1);
   const std::string target = d.file("no/such/dir/m.h5");
   EXPECT_THROW(nn::save_model(target, net), nn::ModelFileError);
-  EXPECT_TRUE(fs::is_empty(d.path));
+  EXPECT_TRUE(fs::is_empty(d.path()));
 }
 
 TEST(ModelIO, ArchitectureErrorsAreClear) {

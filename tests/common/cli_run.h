@@ -1,0 +1,16 @@
+// tests/common/cli_run.h — runs build/stickbot as a user would and captures what it printed.
+#pragma once
+
+#include <string>
+
+namespace stickbot::test {
+
+struct CliRun {
+  int code = -1;  // exit code (-1 when killed by a signal)
+  std::string out, err;
+};
+
+// Runs `stickbot ARGS` with stdin from /dev/null; stdout and stderr are captured separately.
+CliRun run_stickbot(const std::string& args);
+
+}  // namespace stickbot::test

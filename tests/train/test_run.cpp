@@ -1,0 +1,179 @@
+// Training runs and evaluation on a generated dataset: outputs, resume, early stopping,
+// atomic checkpoints, a non-finite loss, LOSO, the lift task, and the errors users see.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "nn/model_io.h"
+#include "train/evaluate.h"
+#include "train/run.h"
+#include "tests/train/fixture.h"
+
+using namespace stickbot;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const char* kSmallRot = R"({"task": "rot", "window": 2,
+  "network": {"type": "sequential", "layers": [
+    {"type": "rnn", "hidden": 16, "nonlinearity": "softplus", "bias": "single", "return": "last"},
+    {"type": "linear", "out": "auto"}]},
+  "optimizer": {"kind": "adamax", "lr": 0.004}, "batch": 64, "epochs": 4, "early_stopping": {"patience": 50}})";
+
+train::TrainOptions options(const test::TempDir& d, const std::string& config) {
+  train::TrainOptions o;
+  o.config = config;
+  o.data = {test::generated_dataset()};
+  o.train_subjects = {"s1", "s2"};
+  o.val_subjects = {"s3"};
+  o.out = d.file("run");
+  o.quiet = true;
+  o.seed = 5;
+  return o;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try { f(); } catch (const std::exception& e) { return e.what(); }
+  return "";
+}
+
+int lines(const std::string& path) {
+  std::ifstream f(path);
+  int n = 0;
+  for (std::string l; std::getline(f, l);) ++n;
+  return n;
+}
+
+bool no_temp_files(const std::string& dir) {
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp") != std::string::npos) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST(TrainRun, WritesModelLastAndLogThenEvaluates) {
+  test::TempDir d;
+  const train::TrainOptions o = options(d, test::write_config(d, "c.json", kSmallRot));
+  const train::TrainResult r = train::train_run(o);
+  EXPECT_EQ(r.epochs, 4);
+  EXPECT_TRUE(fs::exists(o.out + "/model.h5"));
+  EXPECT_TRUE(fs::exists(o.out + "/last.h5"));
+  EXPECT_EQ(lines(o.out + "/log.csv"), 5);  // header + 4 epochs
+  EXPECT_TRUE(no_temp_files(o.out));
+  nn::LoadedModelInfo info = nn::read_model_info(o.out + "/model.h5");
+  EXPECT_EQ(info.metadata["task"], "rot");
+  EXPECT_EQ(info.metadata["window"], 2);
+  EXPECT_EQ(info.metadata["keypoint_set"], "stick24");
+  EXPECT_EQ(info.metadata["best_epoch"], r.best_epoch);
+  for (const char* a : {"input_mean", "input_std", "ols_W", "train_target_mean"}) EXPECT_TRUE(info.arrays.count(a)) << a;
+
+  train::EvalOptions e;
+  e.model = r.model_path;
+  e.subjects = {"s3"};
+  e.out = d.file("report");
+  e.quiet = true;
+  const json m = train::evaluate(e);  // data comes from the model's metadata
+  for (const char* k : {"task", "subjects", "frames", "rmse_deg_mean", "r2_mean", "mplae_deg", "mse_ratio_vs_ols",
+                        "per_limb", "strata", "arm_total_twist_rmse_deg", "baselines", "per_action"})
+    EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_EQ(m["constant_limbs"], json::array({"shank_l", "shank_r"}));  // the knee is a hinge
+  EXPECT_TRUE(m["per_limb"]["shank_l"]["r2"].is_null());
+  EXPECT_EQ(m["per_limb"].size(), 8u);
+  EXPECT_EQ(m["strata"].size(), 4u);
+  EXPECT_GT(m["mse_ratio_vs_ols"].get<double>(), 1.0) << "even 4 epochs beat OLS on generated data";
+  std::ifstream html(e.out + "/report.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("<svg"), std::string::npos);
+  EXPECT_NE(page.find("</html>"), std::string::npos);
+  EXPECT_EQ(page.find("http://"), page.find("http://www.w3.org/2000/svg"));  // no external resources
+}
+
+TEST(TrainRun, ResumeGivesTheSameRunAsUninterrupted) {
+  test::TempDir a, b;
+  train::TrainOptions full = options(a, test::write_config(a, "c.json", kSmallRot));
+  train::train_run(full);
+  train::TrainOptions part = options(b, test::write_config(b, "c.json", kSmallRot));
+  part.epochs = 2;  // "interrupted" after epoch 2
+  train::train_run(part);
+  part.epochs = 4;
+  part.resume = true;
+  const train::TrainResult r = train::train_run(part);
+  EXPECT_EQ(r.epochs, 4);
+  EXPECT_EQ(lines(part.out + "/log.csv"), 5);
+  auto na = nn::load_model<float>(full.out + "/last.h5"), nb = nn::load_model<float>(part.out + "/last.h5");
+  const Eigen::Map<nn::Vec<float>> pa(na->params(), na->flat_size()), pb(nb->params(), nb->flat_size());
+  EXPECT_EQ(pa, pb) << "a resumed run must equal the uninterrupted one";
+}
+
+TEST(TrainRun, EarlyStoppingFiresWhenNothingImproves) {
+  test::TempDir d;
+  std::string cfg = kSmallRot;
+  cfg.replace(cfg.find("\"lr\": 0.004"), 11, "\"lr\": 1e-30");
+  cfg.replace(cfg.find("\"patience\": 50"), 14, "\"patience\": 2");
+  train::TrainOptions o = options(d, test::write_config(d, "c.json", cfg));
+  o.epochs = 20;
+  const train::TrainResult r = train::train_run(o);
+  EXPECT_TRUE(r.early_stopped);
+  EXPECT_EQ(r.epochs, 3);  // epoch 1 is the best; 2 and 3 do not improve
+  EXPECT_EQ(r.best_epoch, 1);
+}
+
+TEST(TrainRun, NonFiniteLossStopsAndKeepsTheBestModel) {
+  test::TempDir d;
+  std::string cfg = kSmallRot;
+  cfg.replace(cfg.find("\"lr\": 0.004"), 11, "\"lr\": 1e30 ");
+  train::TrainOptions o = options(d, test::write_config(d, "c.json", cfg));
+  const std::string err = error_of([&] { train::train_run(o); });
+  EXPECT_NE(err.find("training loss became"), std::string::npos) << err;
+  EXPECT_TRUE(no_temp_files(o.out));
+}
+
+TEST(TrainRun, ClearErrors) {
+  test::TempDir d;
+  const std::string good = test::write_config(d, "good.json", kSmallRot);
+  train::TrainOptions o = options(d, good);
+  o.train_subjects = {"s1", "nobody"};
+  EXPECT_NE(error_of([&] { train::train_run(o); }).find("subject 'nobody' is not in the data (available: s1, s2, s3)"),
+            std::string::npos);
+  o = options(d, good);
+  o.val_subjects = {"s1"};
+  EXPECT_NE(error_of([&] { train::train_run(o); }).find("in both"), std::string::npos);
+  o = options(d, good);
+  o.val_subjects = {};
+  EXPECT_NE(error_of([&] { train::train_run(o); }).find("--val-subjects"), std::string::npos);
+  std::string typo = kSmallRot;
+  typo.replace(typo.find("\"batch\""), 7, "\"bacth\"");
+  o = options(d, test::write_config(d, "typo.json", typo));
+  EXPECT_NE(error_of([&] { train::train_run(o); }).find("unknown key 'bacth'"), std::string::npos);
+  o = options(d, test::write_config(d, "task.json", R"({"task": "fly", "network": {}})"));
+  EXPECT_NE(error_of([&] { train::train_run(o); }).find("task 'fly'"), std::string::npos);
+  o = options(d, "no_such_config");
+  EXPECT_NE(error_of([&] { train::train_run(o); }).find("named configs:"), std::string::npos);
+  o = options(d, test::write_config(d, "broken.json", "{\"task\": "));
+  EXPECT_NE(error_of([&] { train::train_run(o); }).find("expected valid JSON"), std::string::npos);
+}
+
+TEST(TrainRun, LiftTaskAndLoso) {
+  test::TempDir d;
+  const std::string cfg = test::write_config(d, "lift.json", R"({"task": "lift", "window": 1,
+    "network": {"martinez": {"width": 64, "blocks": 1, "dropout": 0.1}},
+    "optimizer": {"kind": "adam", "lr": 0.002}, "batch": 64, "epochs": 3})");
+  train::TrainOptions o = options(d, cfg);
+  o.out = d.file("loso");
+  const json r = train::train_loso(o, {"s1", "s2", "s3"});
+  ASSERT_EQ(r["folds"].size(), 3u);
+  EXPECT_TRUE(fs::exists(d.file("loso/loso.json")));
+  for (const auto& f : r["folds"]) {
+    const json& m = f["metrics"];
+    EXPECT_GT(m["mpjpe_mm"].get<double>(), 0);
+    EXPECT_LE(m["pa_mpjpe_mm"].get<double>(), m["mpjpe_mm"].get<double>());
+    EXPECT_TRUE(m.contains("mpjpe_ratio_vs_ols"));
+    EXPECT_TRUE(m.contains("per_action"));
+  }
+  EXPECT_TRUE(r["mean"].contains("mpjpe_mm"));
+  EXPECT_TRUE(r["std"].contains("mpjpe_mm"));
+}
