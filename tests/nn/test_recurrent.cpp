@@ -175,8 +175,10 @@ TEST(Recurrent, StreamingStepDoesNotAllocate) {
 TEST(Recurrent, StonesParameterCount) {
   std::ifstream f(test::fixture("../../configs/stones.json"));
   ASSERT_TRUE(f.good()) << "configs/stones.json";
-  const json cfg = json::parse(f);
-  nn::Network<float> net(cfg.at("network"), 0);
+  json arch = json::parse(f).at("network");
+  for (json& layer : arch["layers"])  // the training config leaves the output size to the task
+    if (layer.value("out", json()) == "auto") layer["out"] = 8;
+  nn::Network<float> net(arch, 0);
   std::printf("STONES network: %lld parameters\n", (long long)net.num_params());
   EXPECT_EQ(net.num_params(), 12792);  // as the paper states (Keras: one bias per layer)
   EXPECT_EQ(net.in_features(), 72);
