@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "infer/ik/ik_solver.h"
@@ -206,10 +207,12 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
     cholmod_dense* X = cholmod_solve(CHOLMOD_A, L, rhs, &cm.c);
     const auto* xx = static_cast<const double*>(X->x);
     double max_step = 0;
+    for (long i = 0; i < n; ++i) max_step = std::max(max_step, std::abs(xx[i]));
+    // trust region: scale the whole step so no variable moves more than s.max_step
+    const double scale = max_step > s.max_step ? s.max_step / max_step : 1.0;
     for (int t = 0; t < T; ++t) {
       IkState st{tr.base[t], tr.q.col(t)};
-      const Eigen::VectorXd dx = Eigen::Map<const Eigen::VectorXd>(xx + long(t) * nv, nv);
-      max_step = std::max(max_step, dx.cwiseAbs().maxCoeff());
+      const Eigen::VectorXd dx = scale * Eigen::Map<const Eigen::VectorXd>(xx + long(t) * nv, nv);
       IkSolver::integrate(m, st, dx);
       for (int i = 0; i < nq; ++i) {
         const Joint& j = m.joints[i];

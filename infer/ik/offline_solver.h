@@ -26,13 +26,14 @@ namespace stickbot::infer {
 struct OfflineSettings {
   int iterations = 6;
   double velocity_weight = 0.01;
-  double acceleration_weight = 0.005;
+  double acceleration_weight = 0.003;
   double damping = 1e-4;
   double posture_weight = 1e-3;
   double contact_weight = 1e6;
   double floor_weight = 1e6;
   double dt = 1.0 / 30;
   double velocity_scale = 0.95;
+  double max_step = 0.2;  // trust region per Gauss-Newton step (largest variable change)
   bool balance = false;
   double balance_margin = 0.01;
   double balance_weight = 1e3;

@@ -138,12 +138,14 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
   map.root_human = "pelvis";
   map.root_link = m.links[lb.pelvis].name;
   map.root_weight = 1;
-  auto add = [&](const std::string& human, int link, double w, const Eigen::Vector3d& off = Eigen::Vector3d::Zero()) {
+  auto add = [&](const std::string& human, int link, double w, const Eigen::Vector3d& off = Eigen::Vector3d::Zero(),
+                 const std::string& rigid = "") {
     MapPosition p;
     p.human = human;
     p.link = m.links[link].name;
     p.offset = off;
     p.weight = w;
+    p.rigid = rigid;
     map.positions.push_back(p);
   };
   auto axis_in = [&](int link, const Eigen::Vector3d& world) { return Eigen::Vector3d(d.link_pose[link].R.transpose() * world); };
@@ -165,7 +167,8 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
   const Limb* arms[2] = {&lb.left_arm, &lb.right_arm};
   for (int s = 0; s < 2; ++s) {
     const Limb& a = *arms[s];
-    add(std::string(side[s]) + "shoulder", a.start, 0.5);
+    // shoulders ride on the chest frame, hips on the pelvis frame (see MapPosition::rigid)
+    add(std::string(side[s]) + "shoulder", a.start, 0.5, Eigen::Vector3d::Zero(), lb.torso >= 0 ? "chest" : "");
     add(std::string(side[s]) + "elbow", a.middle, 1.0);
     add(std::string(side[s]) + "wrist", a.end, 2.0);
     MapDirection f;
@@ -182,7 +185,7 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
     const Limb* legs[2] = {&lb.left_leg, &lb.right_leg};
     for (int s = 0; s < 2; ++s) {
       const Limb& l = *legs[s];
-      add(std::string(side[s]) + "hip", l.start, 0.5);
+      add(std::string(side[s]) + "hip", l.start, 0.5, Eigen::Vector3d::Zero(), "pelvis");
       add(std::string(side[s]) + "knee", l.middle, 1.0);
       add(std::string(side[s]) + "ankle", l.end, 1.0);
       // sole: at the lowest frame below the foot link, else a fraction of the leg length

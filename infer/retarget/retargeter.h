@@ -25,9 +25,9 @@ struct RetargetOptions {
   double fps = 30;
   int calibration_frame = 0;
   bool offline = false;
-  int offline_iterations = 6;
+  int offline_iterations = 10;
   double offline_velocity_weight = 0.01;   // per (rad/frame)^2
-  double offline_acceleration_weight = 0.005;  // per (rad/frame^2)^2
+  double offline_acceleration_weight = 0.003;  // per (rad/frame^2)^2
   bool balance_override = false, balance = false;  // override the map's balance setting
 };
 

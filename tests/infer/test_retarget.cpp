@@ -178,6 +178,10 @@ TEST(Retarget, PerLimbScalingMakesALargerHumanReachable) {
 TEST(Retarget, OfflineSmoothsNoisyInputAtSimilarError) {
   const RobotModel m = g1(true);
   RetargetMap map = g1_map(m);
+  // the synthetic legs move without regard to the floor: held contacts would measure the
+  // contact handling, not the smoothing
+  map.contacts.clear();
+  map.balance = false;
   HumanMotion h = human_from_robot(m, map, 90, 0.25);
   std::mt19937 rng(4);
   std::normal_distribution<double> n(0, 0.01);
