@@ -11,6 +11,7 @@
 #include "data/bvh.h"
 #include "infer/retarget/auto_map.h"
 #include "infer/retarget/human_from_clip.h"
+#include "infer/retarget/human_from_dataset.h"
 #include "infer/retarget/human_motion_io.h"
 #include "infer/retarget/metrics.h"
 #include "infer/retarget/retargeter.h"
@@ -45,9 +46,8 @@ HumanMotion load_input(const RetargetCliOptions& o) {
   }
   if (ext == ".bvh") return human_motion_from_clip(data::bvh_to_clip(data::read_bvh(o.input)));
   if (ext == ".json") return read_human_motion_json(o.input);
-  if (ext == ".h5")
-    throw std::invalid_argument(o.input + ": dataset input (--sequence) is not available yet: the data layer has no dataset reader");
-  throw std::invalid_argument(o.input + ": unknown input type (expected .amc with --asf, .bvh, or .json keypoints)");
+  if (ext == ".h5") return human_motion_from_dataset(o.input, o.sequence);
+  throw std::invalid_argument(o.input + ": unknown input type (expected .amc with --asf, .bvh, .h5 with --sequence, or .json keypoints)");
 }
 
 void run(const RetargetCliOptions& o) {
@@ -102,7 +102,7 @@ void run(const RetargetCliOptions& o) {
 void add_retarget_command(CLI::App& app) {
   auto o = std::make_shared<RetargetCliOptions>();
   auto* cmd = app.add_subcommand("retarget", "Human motion -> robot joint trajectory (whole-body IK with limits and balance)");
-  cmd->add_option("--input", o->input, "clip.amc (with --asf), clip.bvh, or keypoints.json")->required();
+  cmd->add_option("--input", o->input, "clip.amc (with --asf), clip.bvh, ds.h5 (with --sequence), or keypoints.json")->required();
   cmd->add_option("--asf", o->asf, "ASF skeleton for an AMC clip");
   cmd->add_option("--sequence", o->sequence, "sequence name inside a dataset (.h5)");
   cmd->add_option("--robot", o->robot, "URDF file or robot name (g1, g1_23dof, h1, nao, pepper)")->required();

@@ -176,3 +176,18 @@ TEST(RetargetCli, Hdm05ArmClipOnG1MeetsTheTrackingGoals) {
   EXPECT_EQ(m["velocity_violations"], 0);
   EXPECT_GE(m["com_inside_support_share"].get<double>(), 0.99);
 }
+
+TEST(RetargetCli, DatasetSequenceInput) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  const std::string S = shared + "/data/hdm05", ds = dir() + "/two.h5";
+  RetargetCliRun r = run_retarget("data build " + S + "/amc/HDM_bd_grabHighR_001_120.amc --map acclaim --keypoints stick24 --fps 30 -o " + ds);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run_retarget("retarget --input " + ds + " --sequence HDM_bd_grabHighR_001_120 --robot g1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json m = json::parse(r.out);
+  EXPECT_LT(m["hand_err_m_mean"].get<double>(), 0.03) << m.dump();
+  EXPECT_EQ(m["limit_violations"], 0);
+  r = run_retarget("retarget --input " + ds + " --sequence nope --robot g1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no sequence 'nope' (it has: HDM_bd_grabHighR_001_120)"), std::string::npos) << r.err;
+}
