@@ -127,8 +127,8 @@ auto guarded(const std::string& path, F&& f) -> decltype(f()) {
 
 struct DatasetWriter::Impl {
   AtomicPath out;
-  H5::H5File file;
-  H5::Group seqs;
+  std::unique_ptr<H5::H5File> file_ptr;  // pointers: HDF5's C++ classes have deprecated copy-assignment
+  std::unique_ptr<H5::Group> seqs_ptr;
   std::set<std::string> names;
   bool first = true, closed = false;
   explicit Impl(const std::string& p) : out(p) {}
@@ -137,11 +137,11 @@ struct DatasetWriter::Impl {
 DatasetWriter::DatasetWriter(const std::string& path) : impl_(std::make_unique<Impl>(path)) {
   silence();
   try {
-    impl_->file = H5::H5File(impl_->out.temp(), H5F_ACC_TRUNC);
-    impl_->seqs = impl_->file.createGroup("sequences");
-    attr_str(impl_->file, "format", "stickbot-dataset");
-    attr_int(impl_->file, "version", kVersion);
-    attr_str(impl_->file, "units", "m, rad, px");
+    impl_->file_ptr = std::make_unique<H5::H5File>(impl_->out.temp(), H5F_ACC_TRUNC);
+    impl_->seqs_ptr = std::make_unique<H5::Group>(impl_->file_ptr->createGroup("sequences"));
+    attr_str(*impl_->file_ptr, "format", "stickbot-dataset");
+    attr_int(*impl_->file_ptr, "version", kVersion);
+    attr_str(*impl_->file_ptr, "units", "m, rad, px");
   } catch (const H5::Exception& e) {
     fail(path + ": cannot create the dataset (HDF5: " + e.getDetailMsg() + ")");
   }
@@ -150,8 +150,8 @@ DatasetWriter::DatasetWriter(const std::string& path) : impl_(std::make_unique<I
 DatasetWriter::~DatasetWriter() {
   if (!impl_->closed) {
     try {
-      impl_->seqs.close();
-      impl_->file.close();
+      if (impl_->seqs_ptr) impl_->seqs_ptr->close();
+      if (impl_->file_ptr) impl_->file_ptr->close();
     } catch (...) {
     }
   }  // AtomicPath removes the temp file unless committed
@@ -159,20 +159,22 @@ DatasetWriter::~DatasetWriter() {
 
 void DatasetWriter::add(const Sequence& s) {
   Impl& I = *impl_;
+  H5::H5File& file = *I.file_ptr;
+  H5::Group& seqs = *I.seqs_ptr;
   if (!I.names.insert(s.meta.name).second) fail("dataset writer: sequence name '" + s.meta.name + "' repeats");
   silence();
   try {
     if (I.first) {
-      attr_str(I.file, "keypoint_set", s.keypoint_set);
-      attr_strs(I.file, "keypoint_names", s.keypoint_names);
-      attr_str(I.file, "map", s.map);
-      attr_str(I.file, "twist_method", s.twist_method);
-      attr_strs(I.file, "limb_names", std::vector<std::string>(kLimbNames.begin(), kLimbNames.end()));
-      attr_strs(I.file, "flexion_names", {"elbow_l", "elbow_r", "knee_l", "knee_r"});
-      attr_strs(I.file, "arm_total_twist_names", {"left", "right"});
+      attr_str(file, "keypoint_set", s.keypoint_set);
+      attr_strs(file, "keypoint_names", s.keypoint_names);
+      attr_str(file, "map", s.map);
+      attr_str(file, "twist_method", s.twist_method);
+      attr_strs(file, "limb_names", std::vector<std::string>(kLimbNames.begin(), kLimbNames.end()));
+      attr_strs(file, "flexion_names", {"elbow_l", "elbow_r", "knee_l", "knee_r"});
+      attr_strs(file, "arm_total_twist_names", {"left", "right"});
       I.first = false;
     }
-    H5::Group g = I.seqs.createGroup(s.meta.name);
+    H5::Group g = seqs.createGroup(s.meta.name);
     attr_str(g, "subject", s.meta.subject);
     attr_str(g, "action", s.meta.action);
     attr_str(g, "source", s.meta.source);
@@ -253,9 +255,9 @@ void DatasetWriter::close() {
   Impl& I = *impl_;
   silence();
   try {
-    attr_int(I.file, "sequences", (long long)I.names.size());
-    I.seqs.close();
-    I.file.close();
+    attr_int(*I.file_ptr, "sequences", (long long)I.names.size());
+    I.seqs_ptr->close();
+    I.file_ptr->close();
   } catch (const H5::Exception& e) {
     fail(I.out.path() + ": closing the dataset failed (HDF5: " + e.getDetailMsg() + ")");
   }
