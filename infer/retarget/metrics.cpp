@@ -135,6 +135,8 @@ nlohmann::json compute_metrics(const RobotModel& m, const IkTasks& tasks, const 
   j["foot_slide_m_mean"] = mean(slide);
   j["solve_us_p50"] = percentile(rec.solve_us, 0.5);
   j["solve_us_p99"] = percentile(rec.solve_us, 0.99);
+  j["solve_cpu_us_p50"] = percentile(rec.solve_cpu_us, 0.5);
+  j["solve_cpu_us_p99"] = percentile(rec.solve_cpu_us, 0.99);
   j["frames_per_s"] = solve_seconds > 0 ? T / solve_seconds : 0.0;
   return j;
 }

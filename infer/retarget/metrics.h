@@ -10,7 +10,8 @@
 //   accel_mean / accel_max, jerk_mean / jerk_max   joint finite differences, rad/s^2, rad/s^3
 //   com_inside_support_share, com_margin_m_min/mean   frames with feet in contact (balance maps)
 //   foot_slide_m_mean      horizontal sole displacement per frame while in contact
-//   solve_us_p50 / p99, frames_per_s, frames, fps
+//   solve_us_p50 / p99 (wall clock), solve_cpu_us_p50 / p99 (thread CPU time), frames_per_s,
+//   frames, fps
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -5,12 +5,21 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <time.h>
 
 #include "infer/ik/offline_solver.h"
 
 namespace stickbot::infer {
 
 namespace {
+
+// CPU time of the calling thread: the machine may be shared, and wall-clock latency then
+// measures the other processes too.
+double thread_cpu_us() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e6 + double(ts.tv_nsec) * 1e-3;
+}
 
 IkSettings settings_from_map(const RetargetMap& map, double fps) {
   IkSettings s;
@@ -169,6 +178,7 @@ RetargetResult retarget_sequence(const RobotModel& model, const RetargetMap& map
   rec.anchors.resize(T * rec.contacts * rec.max_sole);
   rec.root_target.resize(T);
   rec.solve_us.resize(T);
+  rec.solve_cpu_us.resize(T);
   rec.com_margin.assign(T, std::numeric_limits<double>::quiet_NaN());
   rec.balance_active.assign(T, 0);
 
@@ -177,8 +187,10 @@ RetargetResult retarget_sequence(const RobotModel& model, const RetargetMap& map
   const bool have_twists = !motion.twist_names.empty();
   for (int t = 0; t < motion.frames; ++t) {
     const auto t0 = clock::now();
+    const double c0 = thread_cpu_us();
     const IkReport rep = r.step(&motion.at(t, 0), have_twists ? &motion.twists[size_t(t) * motion.twist_names.size()] : nullptr, state);
     rec.solve_us[t] = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
+    rec.solve_cpu_us[t] = thread_cpu_us() - c0;
     tr.base[t] = state.base;
     tr.q.col(t) = state.q;
     const IkTasks& tk = r.tasks();

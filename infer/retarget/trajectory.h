@@ -32,7 +32,8 @@ struct RetargetRecord {
   int max_sole = 0;
   Eigen::Vector3d root_target_at(int t) const { return root_target[t]; }
   std::vector<Eigen::Vector3d> root_target;      // frames
-  std::vector<double> solve_us;                  // per frame solve time, microseconds
+  std::vector<double> solve_us;                  // per frame solve time (wall clock), microseconds
+  std::vector<double> solve_cpu_us;              // the same in this thread's CPU time (excludes preemption)
   std::vector<double> com_margin;                // per frame signed CoM margin (m), NaN when no support
   std::vector<char> balance_active;
 };
