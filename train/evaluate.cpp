@@ -31,6 +31,7 @@ Normaliser normaliser_from(const nn::LoadedModelInfo& info) {
   };
   n.in_mean = vec("input_mean");
   n.in_std = vec("input_std");
+  n.in_keep = vec("input_keep");
   n.out_mean = vec("output_mean");
   n.out_std = vec("output_std");
   if (n.in_mean.size() == 0) throw std::invalid_argument("model file has no input statistics (not a stickbot training run?)");

@@ -95,6 +95,7 @@ nn::ArrayMap stats_arrays(const Normaliser& n, const OlsModel& ols, const nn::Ve
   nn::ArrayMap a;
   a["input_mean"] = n.in_mean.cast<double>();
   a["input_std"] = n.in_std.cast<double>();
+  a["input_keep"] = n.in_keep.cast<double>();
   if (n.out_mean.size()) {
     a["output_mean"] = n.out_mean.cast<double>();
     a["output_std"] = n.out_std.cast<double>();

@@ -348,7 +348,16 @@ Normaliser Normaliser::fit(const SampleSet& s, bool outputs) {
   }
   const double N = double(s.samples.size());
   n.in_mean = (sum / N).cast<float>();
-  n.in_std = ((sq / N - (sum / N).cwiseAbs2()).cwiseMax(0.0).cwiseSqrt().cwiseMax(1e-6)).cast<float>();
+  const nn::Vec<double> sd = (sq / N - (sum / N).cwiseAbs2()).cwiseMax(0.0).cwiseSqrt();
+  // A feature that never varies (the pelvis at the origin of the normalised frame) carries no
+  // information: it is zeroed after normalisation. Features that vary little are divided by
+  // at least a tenth of the typical feature's spread, so augmentation noise (metres or pixels,
+  // the same for every coordinate) cannot blow up into huge z-scores.
+  std::vector<double> sorted(sd.data(), sd.data() + sd.size());
+  std::nth_element(sorted.begin(), sorted.begin() + long(sorted.size() / 2), sorted.end());
+  const double typical = std::max(1e-9, sorted[sorted.size() / 2]);
+  n.in_std = sd.cwiseMax(0.1 * typical).cast<float>();
+  n.in_keep = (sd.array() > 1e-4 * typical).cast<float>().matrix();
   if (outputs) {
     nn::Vec<double> ys = nn::Vec<double>::Zero(s.out), yq = nn::Vec<double>::Zero(s.out);
     for (const int64_t g : s.samples) {
@@ -362,7 +371,10 @@ Normaliser Normaliser::fit(const SampleSet& s, bool outputs) {
 }
 
 void Normaliser::apply_inputs(nn::Mat<float>& x) const {
-  x = ((x.colwise() - in_mean).array().colwise() / in_std.array()).matrix();
+  if (in_keep.size() == in_mean.size())
+    x = ((x.colwise() - in_mean).array().colwise() * (in_keep.array() / in_std.array())).matrix();
+  else
+    x = ((x.colwise() - in_mean).array().colwise() / in_std.array()).matrix();
 }
 void Normaliser::apply_outputs(nn::Mat<float>& y) const {
   if (out_mean.size()) y = ((y.colwise() - out_mean).array().colwise() / out_std.array()).matrix();

@@ -71,6 +71,7 @@ std::vector<std::string> dataset_subjects(const std::vector<std::string>& datase
 // Per-feature z-score statistics of a set's window features (over its samples).
 struct Normaliser {
   nn::Vec<float> in_mean, in_std, out_mean, out_std;  // out_* empty = outputs not normalised
+  nn::Vec<float> in_keep;  // 0 for features that never vary in training (zeroed), else 1
   static Normaliser fit(const SampleSet& s, bool outputs);
   void apply_inputs(nn::Mat<float>& x) const;
   void apply_outputs(nn::Mat<float>& y) const;

@@ -1,0 +1,91 @@
+#include "train/model_runtime.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "data/normalise.h"
+#include "nn/loss.h"
+#include "nn/model_io.h"
+
+namespace stickbot::train {
+
+ModelRuntime ModelRuntime::load(const std::string& path) {
+  ModelRuntime m;
+  nn::LoadedModelInfo info;
+  m.net_ = nn::load_model<float>(path, &info);
+  const nlohmann::json& meta = info.metadata;
+  if (!meta.contains("config") || !meta.contains("keypoint_set"))
+    throw std::invalid_argument(path + ": not a model trained by `stickbot train` (no task/config metadata)");
+  const RunConfig cfg = parse_run_config(meta.at("config"), path + " (stored config)");
+  m.task_ = cfg.task;
+  m.window_ = cfg.window;
+  m.sincos_ = cfg.sincos;
+  m.velocities_ = cfg.velocities;
+  m.root_relative_2d_ = cfg.root_relative_2d;
+  m.set_ = data::load_keypoint_set(meta.at("keypoint_set").get<std::string>());
+  m.root_ = meta.value("root", m.set_.origin);
+  m.dim_ = m.keypoints() * (cfg.task == Task::Rot ? 3 : 2);
+  auto vec = [&](const char* k) {
+    auto it = info.arrays.find(k);
+    return it == info.arrays.end() ? nn::Vec<float>() : nn::Vec<float>(it->second.col(0).cast<float>());
+  };
+  m.norm_.in_mean = vec("input_mean");
+  m.norm_.in_std = vec("input_std");
+  m.norm_.in_keep = vec("input_keep");
+  m.norm_.out_mean = vec("output_mean");
+  m.norm_.out_std = vec("output_std");
+  if (m.norm_.in_mean.size() != m.features_per_frame())
+    throw std::invalid_argument(path + ": input statistics for " + std::to_string(m.norm_.in_mean.size()) +
+                                " features, the model's keypoint set gives " + std::to_string(m.features_per_frame()));
+  m.raw_outputs_ = int(m.net_->out_features());
+  return m;
+}
+
+void ModelRuntime::input(const float* frame, const float* prev, float* out) const {
+  const int K = keypoints();
+  auto pos = [&](const float* f, int i) {
+    if (task_ == Task::Rot || !root_relative_2d_ || root_ < 0) return f[i];
+    return f[i] - f[2 * root_ + (i % 2)];
+  };
+  for (int i = 0; i < dim_; ++i) out[i] = pos(frame, i);
+  if (velocities_)
+    for (int i = 0; i < dim_; ++i) out[dim_ + i] = out[i] - pos(prev ? prev : frame, i);
+  const int F = features_per_frame();
+  for (int i = 0; i < F; ++i) {
+    const float keep = norm_.in_keep.size() ? norm_.in_keep(i) : 1.f;
+    out[i] = keep * (out[i] - norm_.in_mean(i)) / norm_.in_std(i);
+  }
+  (void)K;
+}
+
+void ModelRuntime::decode(const float* raw, float* out) const {
+  auto value = [&](int i) {
+    return norm_.out_mean.size() ? raw[i] * norm_.out_std(i) + norm_.out_mean(i) : raw[i];
+  };
+  if (task_ != Task::Lift) {
+    for (int l = 0; l < 8; ++l)
+      out[l] = sincos_ ? std::atan2(value(2 * l), value(2 * l + 1)) : nn::wrap_angle(value(l));
+    return;
+  }
+  int r = 0;
+  for (int k = 0; k < keypoints(); ++k) {
+    if (k == root_) {
+      out[3 * k] = out[3 * k + 1] = out[3 * k + 2] = 0;
+      continue;
+    }
+    for (int d = 0; d < 3; ++d) out[3 * k + d] = value(3 * r + d);
+    ++r;
+  }
+}
+
+void ModelRuntime::prepare_rot_input(const float* world, int up, float* out) const {
+  const int K = keypoints();
+  thread_local std::vector<Eigen::Vector3d> in, res;  // one frame; sized once per thread
+  in.resize(size_t(K));
+  for (int k = 0; k < K; ++k) in[size_t(k)] = Eigen::Vector3d(world[3 * k], world[3 * k + 1], world[3 * k + 2]);
+  data::normalise_stones(in, 1, set_, up, false, res);
+  for (int k = 0; k < K; ++k)
+    for (int d = 0; d < 3; ++d) out[3 * k + d] = float(res[size_t(k)][d]);
+}
+
+}  // namespace stickbot::train
