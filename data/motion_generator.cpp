@@ -402,8 +402,7 @@ std::vector<GeneratedTake> generate_takes(const GeneratorOptions& o) {
         t.seed = o.seed * 1000003ULL + uint64_t(s) * 7777ULL + uint64_t(k) * 131ULL;
         GeneratedTake g;
         g.clip = generate_take(subjects[size_t(s)], t);
-        char take[8];
-        std::snprintf(take, sizeof take, "%02d", k + 1);
+        const std::string take = (k + 1 < 10 ? "0" : "") + std::to_string(k + 1);
         g.meta.name = subjects[size_t(s)].name + "_" + exercise_name(e) + "_" + take;
         g.meta.subject = subjects[size_t(s)].name;
         g.meta.action = exercise_name(e);
