@@ -118,9 +118,15 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
     c.min_delta = get<double>(e, "min_delta", 0.0, origin);
   }
   c.normalise_outputs = get<bool>(j, "normalise_outputs", c.task == Task::Lift, origin);
-  // The network must build (sizes are placeholders here; resolve_network fills the real ones).
+  // The network must build (sizes are placeholders here; resolve_network fills the real ones,
+  // so the placeholder input is the first layer's own "in" when it has one).
   try {
-    (void)nn::build_module<float>(resolve_network(c, 4, 4));
+    long in = 4;
+    const json* first = &c.network;
+    while (first->is_object() && first->contains("layers") && (*first)["layers"].is_array() && !(*first)["layers"].empty())
+      first = &(*first)["layers"][0];
+    if (first->is_object() && first->contains("in") && (*first)["in"].is_number_integer()) in = (*first)["in"].get<long>();
+    (void)nn::build_module<float>(resolve_network(c, in, 4));
   } catch (const std::invalid_argument& e) {
     bad(origin, std::string("network: ") + e.what());
   }
@@ -194,7 +200,15 @@ json resolve_network(const RunConfig& c, long in, long out) {
   json* first = &net;
   while (first->is_object() && first->contains("layers") && (*first)["layers"].is_array() && !(*first)["layers"].empty())
     first = &(*first)["layers"][0];
-  if (first->is_object() && !first->contains("in") && !first->contains("features")) (*first)["in"] = in;
+  if (first->is_object()) {
+    const char* key = first->contains("features") ? "features" : "in";
+    if (!first->contains(key)) (*first)[key] = in;
+    else if ((*first)[key].is_number_integer() && (*first)[key].get<long>() != in)
+      throw std::invalid_argument("the network's first layer takes " + std::to_string((*first)[key].get<long>()) +
+                                  " inputs but the task gives " + std::to_string(in) +
+                                  " features per frame (keypoints x coordinates, doubled with velocities); "
+                                  "remove \"" + key + "\" to take the data's size");
+  }
   return net;
 }
 
