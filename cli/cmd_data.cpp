@@ -59,17 +59,6 @@ struct BuildFlags {
   RecordingFlags rec;
 };
 
-std::string auto_map(const std::vector<std::string>& files) {
-  std::set<std::string> kinds;
-  for (const auto& f : files) {
-    const std::string e = data::recording_format(f);
-    kinds.insert(e == "amc" ? "acclaim" : e == "bvh" ? "bandai" : "none");
-  }
-  if (kinds.size() != 1)
-    throw std::invalid_argument("inputs mix skeleton kinds (Acclaim, BVH, marker tables): choose the map with --map");
-  return *kinds.begin();
-}
-
 void run_build(const BuildFlags& f) {
   if (f.distance.size() != 2 || f.height.size() != 2) throw std::invalid_argument("--camera-distance/--camera-height take MIN,MAX");
   const std::vector<std::string> files = data::expand_inputs(f.inputs);
@@ -78,7 +67,7 @@ void run_build(const BuildFlags& f) {
   o.recording.allow_truncated_c3d = f.allow_truncated;
   data::SequenceOptions& s = o.sequence;
   s.set = data::load_keypoint_set(f.keypoints);
-  s.map = data::load_map(f.map == "auto" ? auto_map(files) : f.map);
+  s.map = data::load_map(f.map == "auto" ? data::default_map_name(files) : f.map);
   s.fps = f.fps;
   s.max_gap = f.max_gap;
   s.savgol_window = f.smooth_window;

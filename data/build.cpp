@@ -1,5 +1,8 @@
 #include "data/build.h"
 
+#include <set>
+#include <stdexcept>
+
 #include <omp.h>
 
 #include <algorithm>
@@ -189,6 +192,17 @@ BuildReport build_dataset(const std::vector<std::string>& inputs, const std::str
   w.close();
   rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return rep;
+}
+
+std::string default_map_name(const std::vector<std::string>& files) {
+  std::set<std::string> kinds;
+  for (const auto& f : files) {
+    const std::string e = recording_format(f);
+    kinds.insert(e == "amc" ? "acclaim" : e == "bvh" ? "bandai" : "none");
+  }
+  if (kinds.size() != 1)
+    throw std::invalid_argument("inputs mix skeleton kinds (Acclaim, BVH, marker tables): choose the map with --map");
+  return *kinds.begin();
 }
 
 }  // namespace stickbot::data

@@ -41,6 +41,10 @@ std::vector<std::string> expand_inputs(const std::vector<std::string>& inputs);
 std::pair<std::string, std::string> subject_action(const std::string& path, const std::string& subject_regex,
                                                    const std::string& action_regex);
 
+// The skeleton map that fits the inputs: "acclaim" for AMC, "bandai" for BVH, "none" for marker
+// tables; throws std::invalid_argument when the inputs mix kinds.
+std::string default_map_name(const std::vector<std::string>& files);
+
 BuildReport build_dataset(const std::vector<std::string>& inputs, const std::string& out, const BuildOptions& options,
                           const std::function<void(const std::string&)>& warn = {});
 
