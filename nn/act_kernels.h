@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <type_traits>
 
 namespace stickbot::nn::kernels {
 
@@ -47,6 +48,23 @@ struct EluBackward {  // (x, g) -> x > 0 ? g : g a e^x
     return pselect(pcmp_lt(pzero(x), x), g, pmul(g, pmul(pset1<P>(a), pexp(pmin(x, pzero(x))))));
   }
 };
+// log1p(u) for u in [0, 1] as 2 atanh(s), s = u / (2 + u) in [0, 1/3]: an odd series in s whose
+// terms fall by 9x each, so 7 terms reach float precision. Cheaper than plog (no exponent split)
+// and accurate where plog(1 + u) is not: for tiny u, 1 + u rounds away u's digits.
+template <class P>
+P plog1p_unit_float(const P& u) {
+  const P s = pdiv(u, padd(pset1<P>(2.0f), u));
+  const P z = pmul(s, s);
+  P q = pset1<P>(1.0f / 13);
+  q = pmadd(q, z, pset1<P>(1.0f / 11));
+  q = pmadd(q, z, pset1<P>(1.0f / 9));
+  q = pmadd(q, z, pset1<P>(1.0f / 7));
+  q = pmadd(q, z, pset1<P>(1.0f / 5));
+  q = pmadd(q, z, pset1<P>(1.0f / 3));
+  q = pmadd(q, z, pset1<P>(1.0f));
+  return pmul(padd(s, s), q);
+}
+
 template <class S>
 struct SoftplusForward {  // b x > 20 ? x : log(1 + e^(b x)) / b, as max(bx,0) + log(1 + e^-|bx|)
   S b;
@@ -57,8 +75,11 @@ struct SoftplusForward {  // b x > 20 ? x : log(1 + e^(b x)) / b, as max(bx,0) +
   template <class P>
   P packetOp(const P& x) const {
     const P bx = pmul(pset1<P>(b), x);
-    const P one = pset1<P>(S(1));
-    const P soft = pdiv(padd(pmax(bx, pzero(bx)), plog(padd(one, pexp(pnegate(pabs(bx)))))), pset1<P>(b));
+    const P u = pexp(pnegate(pabs(bx)));  // in (0, 1]
+    P l;
+    if constexpr (std::is_same_v<S, float>) l = plog1p_unit_float(u);  // the STONES hot loop
+    else l = plog(padd(pset1<P>(S(1)), u));  // double: gradient checks, keep Eigen's log
+    const P soft = pmul(padd(pmax(bx, pzero(bx)), l), pset1<P>(S(1) / b));
     return pselect(pcmp_lt(pset1<P>(S(kSoftplusThreshold)), bx), x, soft);
   }
 };

@@ -3,6 +3,8 @@
 // mode, BatchNorm running statistics, activations, MSE/L1 losses and every optimizer.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "nn/activation.h"
@@ -83,6 +85,25 @@ TEST(TorchCrossCheck, Activations) {
     nn::act_backward(spec.first, float(spec.second), xf, yf, gf, dxf);
     EXPECT_LE(max_rel(yf.cast<double>(), h5_read(kFixture, std::string("/act/") + name + "/y")), 1e-5) << name;
     EXPECT_LE(max_rel(dxf.cast<double>(), h5_read(kFixture, std::string("/act/") + name + "/grad_x")), 1e-5) << name;
+  }
+}
+
+// The float Softplus kernel (the STONES hot loop has its own log1p) against long double, over the
+// whole range: deep negative inputs (softplus ~ e^x, where log(1 + e^x) would lose every digit),
+// the threshold, and both betas. Relative error, so tiny outputs count as much as large ones.
+TEST(TorchCrossCheck, SoftplusFloatIsAccurateEverywhere) {
+  for (const double beta : {1.0, 2.0}) {
+    const Index n = 16001;  // odd width: packet and scalar tail paths both run
+    nn::Mat<float> x(1, n), y;
+    for (Index i = 0; i < n; ++i) x(0, i) = float(-40.0 + 80.0 * double(i) / double(n - 1));
+    nn::act_forward(nn::Act::Softplus, float(beta), x, y);
+    double worst = 0;
+    for (Index i = 0; i < n; ++i) {
+      const long double bx = (long double)beta * x(0, i);
+      const long double ref = bx > 20 ? (long double)x(0, i) : std::log1p(std::exp(bx)) / (long double)beta;
+      worst = std::max(worst, double(std::abs((long double)y(0, i) - ref) / ref));
+    }
+    EXPECT_LE(worst, 1e-6) << "beta " << beta;
   }
 }
 
