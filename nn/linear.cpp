@@ -4,6 +4,7 @@
 
 #include "nn/gemm.h"
 #include "nn/init.h"
+#include "nn/parallel.h"
 
 namespace stickbot::nn {
 
@@ -41,7 +42,8 @@ const Mat<T>& Linear<T>::forward(const Mat<T>& x, Mode mode) {
   ensure_shape(y_, out_, x.cols());
   const T s = weight_scale(mode);
   if (has_bias_) {
-    y_.colwise() = bias_.v();           // y = b, then y += s W x in the same GEMM
+    // y = b, then y += s W x in the same GEMM (the broadcast is a full pass over y: threaded)
+    parallel_columns(y_.cols(), y_.rows(), [&](Index c0, Index c1) { y_.middleCols(c0, c1 - c0).colwise() = bias_.v(); });
     gemm_nn<T>(y_, weight_.W(), x, T(1), s);
   } else {
     gemm_nn<T>(y_, weight_.W(), x, T(0), s);
