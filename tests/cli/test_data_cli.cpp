@@ -10,49 +10,20 @@
 #include <random>
 #include <sstream>
 
+#include "tests/common/cli_run.h"
 #include "tests/common/paths.h"
+#include "tests/common/temp_dir.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
+using stickbot::test::CliRun;
+using stickbot::test::run_stickbot;
+using stickbot::test::TempDir;
 
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-class TempDir {
- public:
-  TempDir() : path_(fs::temp_directory_path() / ("stickbot-cli-data-" + std::to_string(::getpid()) + "-" + std::to_string(n_++))) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  std::string file(const std::string& n) const { return (path_ / n).string(); }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int n_ = 0;
-  fs::path path_;
-};
-
-CliRun run_stickbot(const std::string& args, const TempDir& tmp) {
-  const std::string bin = stickbot::test::binary_dir() + "/stickbot";
-  const std::string o = tmp.file("stdout.txt"), e = tmp.file("stderr.txt");
-  const int st = std::system((bin + " " + args + " > " + o + " 2> " + e + " < /dev/null").c_str());
-  CliRun r{WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
-  fs::remove(o);
-  fs::remove(e);
-  return r;
-}
+std::string slurp(const std::string& p) { return stickbot::test::read_file(p); }
 
 void write(const std::string& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
@@ -134,12 +105,11 @@ TEST(DataCli, BuildInfoExportOnGeneratedBvh) {
   write(tmp.file("map.json"), kMap);
   const std::string ds = tmp.file("ds.h5");
   CliRun r = run_stickbot("data build " + tmp.file("s1_wave_01.bvh") + " " + tmp.file("s2_wave_01.bvh") + " --map " + tmp.file("map.json") +
-                       " --keypoints stick24 --cameras 2 --fps 30 --units cm --subject-from '^(s[0-9]+)_' --action-from '_([a-z]+)_' --out " + ds,
-                   tmp);
+                       " --keypoints stick24 --cameras 2 --fps 30 --units cm --subject-from '^(s[0-9]+)_' --action-from '_([a-z]+)_' --out " + ds);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;  // logs go to stderr
   EXPECT_NE(r.err.find("data build ["), std::string::npos) << r.err;  // the progress bar
-  r = run_stickbot("data info " + ds + " --json", tmp);
+  r = run_stickbot("data info " + ds + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["sequences"], 2);
@@ -149,28 +119,28 @@ TEST(DataCli, BuildInfoExportOnGeneratedBvh) {
   EXPECT_EQ(j["actions"]["wave"]["sequences"], 2);
   EXPECT_EQ(j["keypoints"], 24);
   EXPECT_TRUE(j["labels"].contains("forearm_l"));
-  r = run_stickbot("data info " + ds, tmp);
+  r = run_stickbot("data info " + ds);
   EXPECT_NE(r.out.find("2 sequences"), std::string::npos) << r.out;
-  r = run_stickbot("data export " + ds + " --format npz --subjects s2 --out " + tmp.file("s2.npz"), tmp);
+  r = run_stickbot("data export " + ds + " --format npz --subjects s2 --out " + tmp.file("s2.npz"));
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(fs::exists(tmp.file("s2.npz")));
-  r = run_stickbot("data export " + ds + " --format csv --out " + tmp.file("all.csv"), tmp);
+  r = run_stickbot("data export " + ds + " --format csv --out " + tmp.file("all.csv"));
   EXPECT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(tmp.file("all.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 360);
-  r = run_stickbot("data export " + ds + " --format bvh --sequence s1_wave_01 --bvh-units cm --out " + tmp.file("back.bvh"), tmp);
+  r = run_stickbot("data export " + ds + " --format bvh --sequence s1_wave_01 --bvh-units cm --out " + tmp.file("back.bvh"));
   EXPECT_EQ(r.code, 0) << r.err;
-  r = run_stickbot("data info " + tmp.file("back.bvh") + " --json --units cm", tmp);
+  r = run_stickbot("data info " + tmp.file("back.bvh") + " --json --units cm");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["frames"], 180);
   // errors of the interface: unknown subject, unknown joint in a map (with the available names)
-  r = run_stickbot("data export " + ds + " --format npz --subjects nobody --out " + tmp.file("x.npz"), tmp);
+  r = run_stickbot("data export " + ds + " --format npz --subjects nobody --out " + tmp.file("x.npz"));
   expect_one_line_error(r, "no subject 'nobody'");
   EXPECT_FALSE(fs::exists(tmp.file("x.npz")));
   std::string bad_map = kMap;
   bad_map.replace(bad_map.find("\"ShinL\"}"), 7, "\"Knee\"");
   write(tmp.file("bad_map.json"), bad_map);
-  r = run_stickbot("data build " + tmp.file("s1_wave_01.bvh") + " --map " + tmp.file("bad_map.json") + " --units cm --out " + tmp.file("y.h5"), tmp);
+  r = run_stickbot("data build " + tmp.file("s1_wave_01.bvh") + " --map " + tmp.file("bad_map.json") + " --units cm --out " + tmp.file("y.h5"));
   expect_one_line_error(r, "unknown joint 'Knee'");
   EXPECT_NE(r.err.find("available: Hips, Chest"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp.file("y.h5")));
@@ -204,15 +174,14 @@ TEST(DataCli, MarkerTableWithKeypointLabelsAndRealCameras) {
   write(tmp.file("cams.json"), R"({"cameras": [{"name": "front", "R": [[-1,0,0],[0,-1,0],[0,0,1]], "T": [0, 1200, -3000],
       "f": [1000, 1000], "c": [500, 500], "k": [0, 0, 0], "p": [0, 0], "width": 1000, "height": 1000}]})");
   CliRun r = run_stickbot("data build " + tmp.file("k.trc") + " --map none --keypoints stick24 --camera-file " + tmp.file("cams.json") +
-                              " --out " + tmp.file("k.h5"),
-                          tmp);
+                              " --out " + tmp.file("k.h5"));
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run_stickbot("data info " + tmp.file("k.h5") + " --json", tmp);
+  r = run_stickbot("data info " + tmp.file("k.h5") + " --json");
   const json j = json::parse(r.out);
   EXPECT_EQ(j["frames"], 100);
   EXPECT_DOUBLE_EQ(j["fps"].get<double>(), 50);
   EXPECT_EQ(j["cameras_per_sequence"], 1);
-  r = run_stickbot("data export " + tmp.file("k.h5") + " --format csv --out " + tmp.file("k.csv"), tmp);
+  r = run_stickbot("data export " + tmp.file("k.h5") + " --format csv --out " + tmp.file("k.csv"));
   ASSERT_EQ(r.code, 0) << r.err;
   std::istringstream csv(slurp(tmp.file("k.csv")));
   std::string head, row;
@@ -228,7 +197,7 @@ TEST(DataCli, MarkerTableWithKeypointLabelsAndRealCameras) {
   ASSERT_GE(cells.size(), 5u + 72u) << row;
   for (size_t i = 5; i < 5 + 72; ++i) EXPECT_FALSE(cells[i].empty()) << "cell " << i << " of " << row;
   // --map none needs the labels to be the keypoint names
-  r = run_stickbot("data build " + tmp.file("k.trc") + " --map none --keypoints h36m17 --out " + tmp.file("h.h5"), tmp);
+  r = run_stickbot("data build " + tmp.file("k.trc") + " --map none --keypoints h36m17 --out " + tmp.file("h.h5"));
   expect_one_line_error(r, "unknown marker 'Hip'");
   EXPECT_TRUE(no_leftovers(tmp.path()));
 }
@@ -262,28 +231,27 @@ TEST(DataCli, BadInputGivesOneLineAndExitCode2) {
     SCOPED_TRACE(c.name);
     write(tmp.file(c.name), c.bytes);
     const std::string out = tmp.file(c.name + ".h5");
-    expect_one_line_error(run_stickbot("data build " + tmp.file(c.name) + " --map " + tmp.file("map.json") + " --units cm --out " + out, tmp), c.expect);
+    expect_one_line_error(run_stickbot("data build " + tmp.file(c.name) + " --map " + tmp.file("map.json") + " --units cm --out " + out), c.expect);
     EXPECT_FALSE(fs::exists(out));
-    expect_one_line_error(run_stickbot("data info " + tmp.file(c.name) + " --units cm", tmp), c.expect);
+    expect_one_line_error(run_stickbot("data info " + tmp.file(c.name) + " --units cm"), c.expect);
   }
   // a good file next to a bad one: still nothing written
   write(tmp.file("good.bvh"), good);
   const CliRun r = run_stickbot("data build " + tmp.file("good.bvh") + " " + tmp.file("truncated.bvh") + " --map " + tmp.file("map.json") +
-                             " --units cm --out " + tmp.file("mixed.h5"),
-                         tmp);
+                             " --units cm --out " + tmp.file("mixed.h5"));
   expect_one_line_error(r, "truncated.bvh");
   EXPECT_FALSE(fs::exists(tmp.file("mixed.h5")));
   write(tmp.file("junk.h5"), "\x89HDF\r\n\x1a\njunk junk");
-  expect_one_line_error(run_stickbot("data info " + tmp.file("junk.h5"), tmp), "junk.h5");
-  expect_one_line_error(run_stickbot("data info " + tmp.file("missing.bvh"), tmp), "missing.bvh: no such file");
-  expect_one_line_error(run_stickbot("data build " + tmp.file("good.bvh") + " --map nonexistent --out " + tmp.file("z.h5"), tmp), "cannot find maps 'nonexistent'");
+  expect_one_line_error(run_stickbot("data info " + tmp.file("junk.h5")), "junk.h5");
+  expect_one_line_error(run_stickbot("data info " + tmp.file("missing.bvh")), "missing.bvh: no such file");
+  expect_one_line_error(run_stickbot("data build " + tmp.file("good.bvh") + " --map nonexistent --out " + tmp.file("z.h5")), "cannot find maps 'nonexistent'");
   EXPECT_TRUE(no_leftovers(tmp.path()));
 }
 
 TEST(DataCli, RealRecordingsDescribeThemselves) {
   STICKBOT_REQUIRE_SHARED(shared);
   TempDir tmp;
-  CliRun r = run_stickbot("data info " + shared + "/data/c3d/Qualisys.c3d --json", tmp);
+  CliRun r = run_stickbot("data info " + shared + "/data/c3d/Qualisys.c3d --json");
   ASSERT_EQ(r.code, 0) << r.err;
   json j = json::parse(r.out);
   EXPECT_EQ(j["points"], 55);
@@ -292,7 +260,7 @@ TEST(DataCli, RealRecordingsDescribeThemselves) {
   EXPECT_DOUBLE_EQ(j["rate"].get<double>(), 200);
   EXPECT_EQ(j["analogs"], 69);
   EXPECT_DOUBLE_EQ(j["analog_rate"].get<double>(), 2000);
-  r = run_stickbot("data info " + shared + "/data/bandai1/dataset-1_bow_active_001.bvh --json", tmp);
+  r = run_stickbot("data info " + shared + "/data/bandai1/dataset-1_bow_active_001.bvh --json");
   ASSERT_EQ(r.code, 0) << r.err;
   j = json::parse(r.out);
   EXPECT_EQ(j["joints"], 27);
@@ -300,28 +268,28 @@ TEST(DataCli, RealRecordingsDescribeThemselves) {
   EXPECT_NEAR(j["fps"].get<double>(), 30, 0.01);
   EXPECT_NE(r.err.find("guessed cm"), std::string::npos) << r.err;  // the unit guess warns... on stderr
   // AMC: the skeleton is found in ../asf, the rate in the _120 suffix
-  r = run_stickbot("data info " + shared + "/data/hdm05/amc/HDM_bd_depositFloorR_001_120.amc --json", tmp);
+  r = run_stickbot("data info " + shared + "/data/hdm05/amc/HDM_bd_depositFloorR_001_120.amc --json");
   ASSERT_EQ(r.code, 0) << r.err;
   j = json::parse(r.out);
   EXPECT_EQ(j["frames"], 301);
   EXPECT_DOUBLE_EQ(j["fps"].get<double>(), 120);
   EXPECT_EQ(j["joints"], 38);
   // sibling asf/ folder: HDM_bd.asf is a prefix of the AMC name; a renamed AMC has no rate suffix
-  fs::create_directories(tmp.path() / "take" / "asf");
-  fs::copy_file(shared + "/data/hdm05/asf/HDM_bd.asf", tmp.path() / "take" / "asf" / "HDM_bd.asf");
-  fs::copy_file(shared + "/data/hdm05/amc/HDM_bd_depositFloorR_001_120.amc", tmp.path() / "take" / "HDM_bd_clip.amc");
-  r = run_stickbot("data info " + (tmp.path() / "take" / "HDM_bd_clip.amc").string() + " --json", tmp);
+  fs::create_directories(fs::path(tmp.path()) / "take" / "asf");
+  fs::copy_file(shared + "/data/hdm05/asf/HDM_bd.asf", fs::path(tmp.path()) / "take" / "asf" / "HDM_bd.asf");
+  fs::copy_file(shared + "/data/hdm05/amc/HDM_bd_depositFloorR_001_120.amc", fs::path(tmp.path()) / "take" / "HDM_bd_clip.amc");
+  r = run_stickbot("data info " + (fs::path(tmp.path()) / "take" / "HDM_bd_clip.amc").string() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_DOUBLE_EQ(json::parse(r.out)["fps"].get<double>(), 120);
   EXPECT_NE(r.err.find("assuming 120"), std::string::npos) << r.err;
-  r = run_stickbot("data build " + (tmp.path() / "take").string() + " --fps 30 --out " + tmp.file("t.h5"), tmp);  // --map auto: acclaim
+  r = run_stickbot("data build " + (fs::path(tmp.path()) / "take").string() + " --fps 30 --out " + tmp.file("t.h5"));  // --map auto: acclaim
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run_stickbot("data info " + tmp.file("t.h5") + " --json", tmp);
+  r = run_stickbot("data info " + tmp.file("t.h5") + " --json");
   j = json::parse(r.out);
   EXPECT_EQ(j["subjects"].begin().key(), "bd");
   EXPECT_EQ(j["frames"], 76);
-  r = run_stickbot("data export " + shared + "/data/hdm05/amc/HDM_bd_depositFloorR_001_120.amc --format bvh --out " + tmp.file("a.bvh"), tmp);
+  r = run_stickbot("data export " + shared + "/data/hdm05/amc/HDM_bd_depositFloorR_001_120.amc --format bvh --out " + tmp.file("a.bvh"));
   EXPECT_EQ(r.code, 0) << r.err;
-  r = run_stickbot("data build " + shared + "/data/c3d/Optotrak.c3d --map none --out " + tmp.file("o.h5"), tmp);
+  r = run_stickbot("data build " + shared + "/data/c3d/Optotrak.c3d --map none --out " + tmp.file("o.h5"));
   expect_one_line_error(r, "Optotrak.c3d: byte 28640: expected point and analog data for 1149 frames");
 }

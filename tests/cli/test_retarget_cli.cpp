@@ -11,35 +11,22 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/common/cli_run.h"
 #include "tests/common/paths.h"
+#include "tests/common/temp_dir.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-struct RetargetCliRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::string dir() {
-  const fs::path p = fs::temp_directory_path() / ("stickbot-cli-retarget-" + std::to_string(::getpid()));
-  fs::create_directories(p);
-  return p.string();
-}
-
-RetargetCliRun run_retarget(const std::string& args) {
-  const std::string o = dir() + "/stdout.txt", e = dir() + "/stderr.txt";
-  const int st = std::system((stickbot::test::binary_dir() + "/stickbot " + args + " > " + o + " 2> " + e + " < /dev/null").c_str());
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+using RunResult = stickbot::test::CliRun;
+RunResult run_retarget(const std::string& args) { return stickbot::test::run_stickbot(args); }
+std::string slurp(const std::string& p) { return stickbot::test::read_file(p); }
+// One scratch folder per test program, removed at exit.
+const std::string& dir() {
+  static const stickbot::test::TempDir d;
+  return d.path();
 }
 
 // A 1.75 m stick figure standing, swinging both arms forward and up over 2 s at 30 fps.
@@ -87,7 +74,7 @@ int count_lines(const std::string& s) { return int(std::count(s.begin(), s.end()
 TEST(RetargetCli, SyntheticClipToG1InEveryFormat) {
   const std::string clip = write_clip("wave.json", synthetic_clip(60));
   const std::string out = dir() + "/wave.csv", metrics = dir() + "/wave.metrics.json";
-  const RetargetCliRun r = run_retarget("retarget --input " + clip + " --robot g1 --fps 30 --out " + out +
+  const RunResult r = run_retarget("retarget --input " + clip + " --robot g1 --fps 30 --out " + out +
                                         " --format unitree-csv --metrics " + metrics + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string csv = slurp(out);
@@ -107,7 +94,7 @@ TEST(RetargetCli, SyntheticClipToG1InEveryFormat) {
   EXPECT_GE(m["com_inside_support_share"].get<double>(), 0.99);
   for (const std::string f : {"csv", "json", "h5"}) {
     const std::string o = dir() + "/wave_out." + f;
-    const RetargetCliRun k = run_retarget("retarget --input " + clip + " --robot g1 --out " + o + " --format " + f);
+    const RunResult k = run_retarget("retarget --input " + clip + " --robot g1 --out " + o + " --format " + f);
     ASSERT_EQ(k.code, 0) << k.err;
     EXPECT_TRUE(fs::exists(o)) << f;
   }
@@ -118,7 +105,7 @@ TEST(RetargetCli, SyntheticClipToG1InEveryFormat) {
 TEST(RetargetCli, AutoMapAndOfflineRun) {
   const std::string clip = write_clip("wave2.json", synthetic_clip(45));
   for (const std::string extra : {"--auto-map", "--offline"}) {
-    const RetargetCliRun r = run_retarget("retarget --input " + clip + " --robot g1 " + extra + " --json");
+    const RunResult r = run_retarget("retarget --input " + clip + " --robot g1 " + extra + " --json");
     ASSERT_EQ(r.code, 0) << extra << ": " << r.err;
     const json m = json::parse(r.out);
     EXPECT_EQ(m["limit_violations"], 0) << extra;
@@ -131,7 +118,7 @@ TEST(RetargetCli, BadInputExitsTwoAndWritesNothing) {
   const std::string out = dir() + "/never.csv";
   fs::remove(out);
   // a clip with a NaN (null) frame
-  RetargetCliRun r = run_retarget("retarget --input " + write_clip("nan.json", synthetic_clip(10, true)) +
+  RunResult r = run_retarget("retarget --input " + write_clip("nan.json", synthetic_clip(10, true)) +
                                   " --robot g1 --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("frame 5 keypoint 'l_wrist' is not finite"), std::string::npos) << r.err;
@@ -166,7 +153,7 @@ TEST(RetargetCli, BadInputExitsTwoAndWritesNothing) {
 TEST(RetargetCli, Hdm05ArmClipOnG1MeetsTheTrackingGoals) {
   STICKBOT_REQUIRE_SHARED(shared);
   const std::string S = shared + "/data/hdm05";
-  const RetargetCliRun r = run_retarget("retarget --input " + S + "/amc/HDM_bd_grabHighR_001_120.amc --asf " + S +
+  const RunResult r = run_retarget("retarget --input " + S + "/amc/HDM_bd_grabHighR_001_120.amc --asf " + S +
                                         "/asf/HDM_bd.asf --robot g1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json m = json::parse(r.out);
@@ -180,7 +167,7 @@ TEST(RetargetCli, Hdm05ArmClipOnG1MeetsTheTrackingGoals) {
 TEST(RetargetCli, DatasetSequenceInput) {
   STICKBOT_REQUIRE_SHARED(shared);
   const std::string S = shared + "/data/hdm05", ds = dir() + "/two.h5";
-  RetargetCliRun r = run_retarget("data build " + S + "/amc/HDM_bd_grabHighR_001_120.amc --map acclaim --keypoints stick24 --fps 30 -o " + ds);
+  RunResult r = run_retarget("data build " + S + "/amc/HDM_bd_grabHighR_001_120.amc --map acclaim --keypoints stick24 --fps 30 -o " + ds);
   ASSERT_EQ(r.code, 0) << r.err;
   r = run_retarget("retarget --input " + ds + " --sequence HDM_bd_grabHighR_001_120 --robot g1 --json");
   ASSERT_EQ(r.code, 0) << r.err;

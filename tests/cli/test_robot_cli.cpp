@@ -11,35 +11,22 @@
 #include <random>
 #include <sstream>
 
+#include "tests/common/cli_run.h"
 #include "tests/common/paths.h"
+#include "tests/common/temp_dir.h"
 #include "tests/infer/urdf_reference.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct RobotCliRun {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
-std::string temp_dir() {
-  const fs::path p = fs::temp_directory_path() / ("stickbot-cli-robot-" + std::to_string(::getpid()));
-  fs::create_directories(p);
-  return p.string();
-}
-
-RobotCliRun run_stickbot_robot(const std::string& args) {
-  const std::string d = temp_dir(), o = d + "/out.txt", e = d + "/err.txt";
-  const int st = std::system((stickbot::test::binary_dir() + "/stickbot " + args + " > " + o + " 2> " + e + " < /dev/null").c_str());
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, slurp(o), slurp(e)};
+using RunResult = stickbot::test::CliRun;
+RunResult run_stickbot_robot(const std::string& args) { return stickbot::test::run_stickbot(args); }
+std::string slurp(const std::string& p) { return stickbot::test::read_file(p); }
+// One scratch folder per test program, removed at exit.
+const std::string& temp_dir() {
+  static const stickbot::test::TempDir d;
+  return d.path();
 }
 
 std::string models() { return stickbot::test::fixture("../../models"); }
@@ -66,7 +53,7 @@ void expect_fk_matches_reference(const std::string& robot_arg, const std::string
   }
   std::string list;
   for (const auto& l : links) list += (list.empty() ? "" : ",") + l;
-  const RobotCliRun r = run_stickbot_robot("robot fk " + robot_arg + " --q " + csv + " --links " + list);
+  const RunResult r = run_stickbot_robot("robot fk " + robot_arg + " --q " + csv + " --links " + list);
   ASSERT_EQ(r.code, 0) << r.err;
   const stickbot::test::UrdfReference ref(stickbot::test::read_text(urdf_path));
   std::istringstream in(r.out);
@@ -84,7 +71,7 @@ void expect_fk_matches_reference(const std::string& robot_arg, const std::string
 }  // namespace
 
 TEST(RobotCli, InfoJsonListsJointsLimitsMassAndLimbs) {
-  const RobotCliRun r = run_stickbot_robot("robot info g1 --json");
+  const RunResult r = run_stickbot_robot("robot info g1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["dof"], 29);
@@ -94,7 +81,7 @@ TEST(RobotCli, InfoJsonListsJointsLimitsMassAndLimbs) {
   EXPECT_NEAR(j["total_mass_kg"].get<double>(), 33.34, 0.05);
   EXPECT_EQ(j["limbs"]["left_arm"]["end"], "left_wrist_yaw_link");
   EXPECT_EQ(j["limbs"]["right_leg"]["middle"], "right_knee_link");
-  const RobotCliRun nao = run_stickbot_robot("robot info nao --json");
+  const RunResult nao = run_stickbot_robot("robot info nao --json");
   ASSERT_EQ(nao.code, 0) << nao.err;
   const auto n = nlohmann::json::parse(nao.out);
   ASSERT_EQ(n["mimic_joints"].size(), 1u);
@@ -120,7 +107,7 @@ TEST(RobotCli, FkMatchesIndependentChainWalkOnRealRobots) {
 TEST(RobotCli, BadInputExitsTwoWithTheFileNamed) {
   const std::string d = temp_dir();
   { std::ofstream(d + "/nojoints.urdf") << R"(<robot name="r"><link name="a"/></robot>)"; }
-  RobotCliRun r = run_stickbot_robot("robot info " + d + "/nojoints.urdf");
+  RunResult r = run_stickbot_robot("robot info " + d + "/nojoints.urdf");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("nojoints.urdf: URDF has no movable joints"), std::string::npos) << r.err;
   r = run_stickbot_robot("robot info no_such_robot");

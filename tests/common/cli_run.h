@@ -13,4 +13,7 @@ struct CliRun {
 // Runs `stickbot ARGS` with stdin from /dev/null; stdout and stderr are captured separately.
 CliRun run_stickbot(const std::string& args);
 
+// The whole file as bytes ("" when it cannot be read).
+std::string read_file(const std::string& path);
+
 }  // namespace stickbot::test

@@ -9,20 +9,6 @@
 
 namespace stickbot::test {
 
-TempDir::TempDir() {
-  static std::atomic<int> n{0};
-  path_ = (std::filesystem::temp_directory_path() /
-           ("stickbot-data-test-" + std::to_string(::getpid()) + "-" + std::to_string(n++)))
-              .string();
-  std::filesystem::remove_all(path_);
-  std::filesystem::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
-}
-
 void write_text(const std::string& path, const std::string& bytes) {
   std::ofstream f(path, std::ios::binary);
   f << bytes;
