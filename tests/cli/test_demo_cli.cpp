@@ -1,10 +1,13 @@
-// The main job end to end (`stickbot demo --quick`, about 15 s): every artefact exists and
-// parses, the trajectory has one row per frame, and the held-out models beat OLS.
+// The main job end to end (`stickbot demo --quick`, well under a minute): every artefact exists
+// and parses, the trajectory has one row per frame, the held-out models beat OLS, the clip was
+// retargeted with predicted twists, and the videos have their frames and the sheets decode.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 
 #include "tests/common/cli_run.h"
@@ -57,4 +60,28 @@ TEST(DemoCli, QuickDemoProducesEveryArtefact) {
   const json rm = json::parse(slurp(out + "/retarget/metrics.json"));
   EXPECT_EQ(rm["limit_violations"], 0);
   EXPECT_EQ(rm["velocity_violations"], 0);
+  EXPECT_EQ(s["retarget"]["twists"]["source"], "rotation model") << s.dump(2);
+  EXPECT_EQ(rm["twists"], "rotation model (predicted)");
+  // The pictures: listed in summary.json and on stdout; each video reopens with the frames it
+  // reports (the side-by-side one: one per trajectory frame at the same rate), each sheet decodes.
+  ASSERT_TRUE(s.contains("render")) << s.dump(2);
+  for (const char* k : {"side_by_side", "lifting"}) {
+    ASSERT_TRUE(s["render"].contains(k)) << k << "\n" << s.dump(2);
+    const json& p = s["render"][k];
+    const std::string mp4 = p["mp4"].get<std::string>(), png = p["png"].get<std::string>();
+    EXPECT_NE(r.out.find(mp4), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(png), std::string::npos) << r.out;
+    cv::VideoCapture v(mp4);
+    ASSERT_TRUE(v.isOpened()) << mp4;
+    EXPECT_EQ(int(v.get(cv::CAP_PROP_FRAME_COUNT)), p["frames"].get<int>()) << mp4;
+    EXPECT_EQ(int(v.get(cv::CAP_PROP_FRAME_WIDTH)), p["width"].get<int>()) << mp4;
+    cv::Mat f;
+    int decoded = 0;
+    while (v.read(f)) ++decoded;
+    EXPECT_EQ(decoded, p["frames"].get<int>()) << mp4;
+    const cv::Mat sheet = cv::imread(png);
+    EXPECT_FALSE(sheet.empty()) << png;
+    EXPECT_GT(sheet.cols, 100) << png;
+  }
+  EXPECT_EQ(s["render"]["side_by_side"]["frames"].get<int>(), frames);
 }
