@@ -51,7 +51,7 @@ void bench_lift(const BenchNnOptions& o) {
   {
     const nn::Index B = o.infer_batch > 0 ? o.infer_batch : 1024;
     const nn::Mat<float> x = random_matrix(34, B, 3);
-    const double calls = calls_per_second([&] { net.forward(x, nn::Mode::Eval); }, o.seconds, 3);
+    const double calls = calls_per_second([&] { net.forward(x, nn::Mode::Infer); }, o.seconds, 3);
     print_bench({"model", "lift", "infer_frames_per_s", B, calls * double(B), threads, extra}, o.json);
   }
 }
@@ -83,7 +83,7 @@ void bench_stones(const BenchNnOptions& o) {
   {
     const nn::Index B = o.infer_batch > 0 ? o.infer_batch : 4096;
     const nn::Mat<float> x = random_matrix(72, B * T, 3);
-    const double calls = calls_per_second([&] { net.forward(x, nn::Mode::Eval, T); }, o.seconds, 3);
+    const double calls = calls_per_second([&] { net.forward(x, nn::Mode::Infer, T); }, o.seconds, 3);
     print_bench({"model", "stones", "infer_frames_per_s", B, calls * double(B), threads, extra}, o.json);
   }
   {  // one new frame into the carried recurrent state, one stream, one thread
@@ -95,7 +95,7 @@ void bench_stones(const BenchNnOptions& o) {
     print_bench({"model", "stones", "single_frame_latency_us", 1, 1e6 / calls, 1, extra}, o.json);
     // The peer's single-frame number: a whole 2-frame window from zero state, batch 1.
     const nn::Mat<float> w = random_matrix(72, T, 5);
-    const double wcalls = calls_per_second([&] { net.forward(w, nn::Mode::Eval, T); }, o.seconds, 100);
+    const double wcalls = calls_per_second([&] { net.forward(w, nn::Mode::Infer, T); }, o.seconds, 100);
     print_bench({"model", "stones", "window_latency_us", 1, 1e6 / wcalls, 1, extra}, o.json);
     nn::set_threads(saved);
   }

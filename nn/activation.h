@@ -49,6 +49,7 @@ class Activation : public Module<T> {
   Index out_features() const override { return n_; }
   nlohmann::json config() const override;
   Act kind() const { return kind_; }
+  double param() const { return param_; }
 
  private:
   Act kind_;

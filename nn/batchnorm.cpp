@@ -45,7 +45,7 @@ const Mat<T>& BatchNorm1d<T>::forward(const Mat<T>& x, Mode mode) {
   x_ = &x;
   const Index N = x.cols();
   ensure_shape(y_, n_, N);
-  if (mode == Mode::Eval) {
+  if (mode != Mode::Train) {
     eval_affine(scale_, shift_);
     parallel_columns(N, n_, [&](Index c0, Index c1) {
       auto ys = y_.middleCols(c0, c1 - c0);
@@ -78,7 +78,7 @@ template <class T>
 const Mat<T>& BatchNorm1d<T>::backward(const Mat<T>& gy) {
   const Index N = gy.cols();
   ensure_shape(dx_, n_, N);
-  if (mode_ == Mode::Eval) {  // y = scale * x + shift, scale = gamma * rstd
+  if (mode_ != Mode::Train) {  // y = scale * x + shift, scale = gamma * rstd
     if (affine_) {
       var_ = (running_var_.v().array() + T(eps_)).rsqrt();  // rstd
       gamma_.dv() = (gy.cwiseProduct(x_->colwise() - running_mean_.v())).rowwise().sum().cwiseProduct(var_);

@@ -52,6 +52,34 @@ const Mat<T>& Linear<T>::forward(const Mat<T>& x, Mode mode) {
 }
 
 template <class T>
+const Mat<T>& Linear<T>::forward_infer(const Mat<T>& x, const BatchNorm1d<T>* bn, const Activation<T>* act) {
+  eigen_assert(x.rows() == in_);
+  x_ = nullptr;
+  ensure_shape(y_, out_, x.cols());
+  gemm_nn<T>(y_, weight_.W(), x, T(0), weight_scale(Mode::Infer));  // y = s W x
+  if (bn) {
+    bn->eval_affine(fold_a_, fold_c_);
+    if (has_bias_) fold_c_ += fold_a_.cwiseProduct(bias_.v());
+  } else {
+    fold_a_.setOnes(out_);
+    if (has_bias_) fold_c_ = bias_.v();
+    else fold_c_.setZero(out_);
+  }
+  // Blocks of 64 columns (out x 64 values: L2-sized for 1024 outputs) so the affine and the
+  // activation read y from cache, not memory.
+  constexpr Index kBlock = 64;
+  const T p = act ? T(act->param()) : T(0);
+  parallel_columns(y_.cols(), y_.rows(), [&](Index c0, Index c1) {
+    for (Index b = c0; b < c1; b += kBlock) {
+      auto yb = y_.middleCols(b, std::min(kBlock, c1 - b));
+      yb.array() = (yb.array().colwise() * fold_a_.array()).colwise() + fold_c_.array();
+      if (act) act_forward_into<T>(act->kind(), p, yb, yb);
+    }
+  });
+  return y_;
+}
+
+template <class T>
 const Mat<T>& Linear<T>::backward(const Mat<T>& gy) {
   const Mat<T>& x = *x_;
   gemm_nt<T>(weight_.dW(), gy, x);      // dW = G = gy x^T

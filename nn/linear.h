@@ -11,6 +11,8 @@
 // (nn/regularize.h's apply_max_norm is the other convention: projecting W after each step.)
 #pragma once
 
+#include "nn/activation.h"
+#include "nn/batchnorm.h"
 #include "nn/module.h"
 
 namespace stickbot::nn {
@@ -28,6 +30,11 @@ class Linear : public Module<T> {
   Index out_features() const override { return out_; }
   nlohmann::json config() const override;
 
+  // Mode::Infer with the layers that follow folded in (either may be null):
+  //   y = act(a * (s W x) + c),  a = BatchNorm's eval scale (or 1),  c = a * b + BatchNorm's shift
+  // One GEMM and one pass over y, in cache-sized column blocks. No backward may follow.
+  const Mat<T>& forward_infer(const Mat<T>& x, const BatchNorm1d<T>* bn, const Activation<T>* act);
+
   const Param<T>& weight() const { return weight_; }
   const Param<T>& bias() const { return bias_; }
   bool has_bias() const { return has_bias_; }
@@ -44,6 +51,7 @@ class Linear : public Module<T> {
   T scale_ = T(1), norm_ = T(0);
   const Mat<T>* x_ = nullptr;
   Mat<T> y_, dx_;
+  Vec<T> fold_a_, fold_c_;  // forward_infer's per-output affine
 };
 
 }  // namespace stickbot::nn

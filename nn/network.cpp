@@ -80,7 +80,7 @@ bool Network<T>::data_parallel(Mode mode, Index batch, int threads) const {
   if (parallel_ == Parallel::LayerGemm) return false;
   if (mode == Mode::Train && root_->couples_batch()) return false;
   if (parallel_ == Parallel::Auto && num_params_ >= (Index(1) << 20)) return false;
-  return mode == Mode::Eval ? batch >= 2 * chunk_ * threads : batch >= 2 * threads;
+  return mode != Mode::Train ? batch >= 2 * chunk_ * threads : batch >= 2 * threads;
 }
 
 template <class T>
@@ -94,7 +94,7 @@ const Mat<T>& Network<T>::forward_replicas(const Mat<T>& x, Mode mode, Index ste
     r->root->set_needs_input_grad(needs_input_grad_);
   }
   // Eval: chunks of chunk_ samples, dealt to threads in order. Train: one slice per thread.
-  const Index chunk = mode == Mode::Eval ? chunk_ : (B + nt - 1) / nt;
+  const Index chunk = mode != Mode::Train ? chunk_ : (B + nt - 1) / nt;
   const Index n_chunks = (B + chunk - 1) / chunk;
 #pragma omp parallel num_threads(nt)
   {

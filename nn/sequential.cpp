@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "nn/dropout.h"
 #include "nn/parallel.h"
 
 namespace stickbot::nn {
@@ -15,11 +16,15 @@ Sequential<T>& Sequential<T>::add(ModulePtr<T> m, std::string name) {
                                 std::to_string(children_.back()->out_features()));
   names_.push_back(name.empty() ? std::to_string(children_.size()) : std::move(name));
   children_.push_back(std::move(m));
+  planned_ = false;
+  fused_.clear();
   return *this;
 }
 
 template <class T>
 const Mat<T>& Sequential<T>::forward(const Mat<T>& x, Mode mode) {
+  last_infer_ = mode == Mode::Infer;
+  if (last_infer_) return forward_infer(x);
   const Mat<T>* h = &x;
   for (auto& c : children_) h = &c->forward(*h, mode);
   return *h;
@@ -27,9 +32,45 @@ const Mat<T>& Sequential<T>::forward(const Mat<T>& x, Mode mode) {
 
 template <class T>
 const Mat<T>& Sequential<T>::backward(const Mat<T>& gy) {
+  if (last_infer_) throw std::logic_error("backward after a Mode::Infer forward (use Mode::Eval when gradients are needed)");
   const Mat<T>* g = &gy;
   for (size_t i = children_.size(); i-- > 0;) g = &children_[i]->backward(*g);
   return *g;
+}
+
+template <class T>
+void Sequential<T>::plan_fusion() {
+  planned_ = true;
+  for (size_t i = 0; i < children_.size(); ++i) {
+    Fused f;
+    f.linear = dynamic_cast<Linear<T>*>(children_[i].get());
+    if (!f.linear) continue;
+    size_t j = i + 1;
+    if (j < children_.size() && (f.bn = dynamic_cast<const BatchNorm1d<T>*>(children_[j].get()))) ++j;
+    if (j < children_.size() && (f.act = dynamic_cast<const Activation<T>*>(children_[j].get()))) ++j;
+    while (j < children_.size() && dynamic_cast<const Dropout<T>*>(children_[j].get())) ++j;  // identity here
+    if (!f.bn && !f.act) continue;
+    f.first = i;
+    f.next = j;
+    fused_.push_back(f);
+    i = j - 1;
+  }
+}
+
+template <class T>
+const Mat<T>& Sequential<T>::forward_infer(const Mat<T>& x) {
+  if (!planned_) plan_fusion();
+  const Mat<T>* h = &x;
+  size_t k = 0;
+  for (size_t i = 0; i < children_.size();) {
+    if (k < fused_.size() && fused_[k].first == i) {
+      h = &fused_[k].linear->forward_infer(*h, fused_[k].bn, fused_[k].act);
+      i = fused_[k++].next;
+    } else {
+      h = &children_[i++]->forward(*h, Mode::Infer);
+    }
+  }
+  return *h;
 }
 
 template <class T>

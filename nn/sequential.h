@@ -9,6 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "nn/activation.h"
+#include "nn/batchnorm.h"
+#include "nn/linear.h"
 #include "nn/module.h"
 
 namespace stickbot::nn {
@@ -38,8 +41,21 @@ class Sequential : public Module<T> {
   const std::string& child_name(size_t i) const { return names_[i]; }
 
  private:
+  // Mode::Infer: runs of Linear [+ BatchNorm1d] [+ activation] [+ Dropout] done as one fused
+  // Linear::forward_infer; found once, on the first Infer forward.
+  struct Fused {
+    size_t first = 0, next = 0;  // children [first, next)
+    Linear<T>* linear = nullptr;
+    const BatchNorm1d<T>* bn = nullptr;
+    const Activation<T>* act = nullptr;
+  };
+  void plan_fusion();
+  const Mat<T>& forward_infer(const Mat<T>& x);
+
   std::vector<ModulePtr<T>> children_;
   std::vector<std::string> names_;
+  std::vector<Fused> fused_;
+  bool planned_ = false, last_infer_ = false;
 };
 
 template <class T>

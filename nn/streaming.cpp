@@ -26,7 +26,7 @@ WindowedModel<T>::WindowedModel(Network<T>& net, Index window, Index streams)
     : net_(net), k_(window), streams_(streams), frames_(Mat<T>::Zero(net.in_features(), window * streams)) {
   if (window < 1 || streams < 1) throw std::invalid_argument("WindowedModel: window and streams must be >= 1");
   net_.set_parallel(Parallel::LayerGemm);  // a window is tiny: no replicas
-  net_.forward(frames_, Mode::Eval, k_);    // sizes every buffer
+  net_.forward(frames_, Mode::Infer, k_);    // sizes every buffer
 }
 
 template <class T>
@@ -45,7 +45,7 @@ const Mat<T>& WindowedModel<T>::step(const Mat<T>& x_t) {
     }
   }
   filled_ = std::min(filled_ + 1, k_);
-  return net_.forward(frames_, Mode::Eval, k_);
+  return net_.forward(frames_, Mode::Infer, k_);
 }
 
 template class StreamingModel<float>;

@@ -29,8 +29,11 @@ template <class T>
 using VecMap = Eigen::Map<Vec<T>, Eigen::Aligned64>;
 
 // Train: dropout active, BatchNorm uses batch statistics and updates running ones.
-// Eval: deterministic inference.
-enum class Mode { Train, Eval };
+// Eval: deterministic inference; backward() may follow (input gradients, frozen-BN fine-tuning).
+// Infer: Eval's results (to rounding) with no backward allowed, so containers may fuse layers
+//   (Sequential folds Linear + BatchNorm1d + activation into one GEMM and one pass over y), as
+//   PyTorch's inference_mode; backward() after an Infer forward throws std::logic_error.
+enum class Mode { Train, Eval, Infer };
 
 // Resize without reallocating when the shape is unchanged (Eigen guarantees this), so buffers
 // sized on the first batch are reused for every later batch of the same size.

@@ -41,7 +41,7 @@ double Trainer<T>::evaluate(const Mat<T>& x, const Mat<T>& y, Index batch, Index
     ensure_shape(yb_, y.rows(), b * ys);
     xb_ = x.middleCols(s * steps, b * steps);
     yb_ = y.middleCols(s * ys, b * ys);
-    const Mat<T>& pred = net_.forward(xb_, Mode::Eval, steps);
+    const Mat<T>& pred = net_.forward(xb_, Mode::Infer, steps);
     total += double(loss_->forward(pred, yb_)) * double(b);
   }
   return n ? total / double(n) : std::numeric_limits<double>::quiet_NaN();

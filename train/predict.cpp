@@ -10,7 +10,7 @@ nn::Mat<float> predict(nn::Network<float>& net, const SampleSet& s, const Normal
   for (int64_t b0 = 0; b0 < N; b0 += batch) {
     const int64_t n = std::min<int64_t>(batch, N - b0);
     make_batch(s, norm, idx.data() + b0, n, nullptr, nullptr, x, y, w);
-    raw.middleCols(b0, n) = net.forward(x, nn::Mode::Eval, s.window);
+    raw.middleCols(b0, n) = net.forward(x, nn::Mode::Infer, s.window);
   }
   norm.invert_outputs(raw);
   if (s.task == Task::Lift) return raw;

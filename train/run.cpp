@@ -247,7 +247,7 @@ TrainResult train_run(const TrainOptions& o) {
       for (size_t b0 = 0; b0 < va.samples.size(); b0 += 4096) {
         const int64_t n = std::min<int64_t>(4096, int64_t(va.samples.size() - b0));
         make_batch(va, norm, va.samples.data() + b0, n, nullptr, nullptr, xv, yv, wv);
-        const nn::Mat<float>& p = net.forward(xv, nn::Mode::Eval, cfg.window);
+        const nn::Mat<float>& p = net.forward(xv, nn::Mode::Infer, cfg.window);
         total += double(loss->forward(p, yv, &wv)) * double(n);
         count += double(n);
       }

@@ -217,6 +217,13 @@ TEST(NoAllocation, ForwardBackwardStepAfterFirstBatch) {
       n = c.count();
     }
     EXPECT_EQ(n, 0u) << "heap allocations in 3 inference passes, gemm " << nn::gemm_backend_name();
+    net.forward(xe, nn::Mode::Infer);  // the fused path sizes its own buffers once
+    {
+      test::AllocCounter c;
+      for (int i = 0; i < 3; ++i) net.forward(xe, nn::Mode::Infer);
+      n = c.count();
+    }
+    EXPECT_EQ(n, 0u) << "heap allocations in 3 fused (Infer) passes, gemm " << nn::gemm_backend_name();
     nn::set_gemm_backend(saved);
   }
 }
