@@ -88,7 +88,9 @@ TEST_P(RecurrentGrad, Truncated) {
     net.forward(x, nn::Mode::Train, steps);
     net.backward(R);
     const Eigen::Map<nn::Vec<double>> g2(net.grads(), net.flat_size());
-    if (steps > 2) EXPECT_GT((g2 - gf).norm(), 1e-8) << kind;
+    if (steps > 2) {
+      EXPECT_GT((g2 - gf).norm(), 1e-8) << kind;
+    }
   }
 }
 

@@ -134,7 +134,9 @@ TEST(Regularize, ClipGradNormAndMaxNorm) {
   const nn::Vec<double> bias_before = net.find_param("input.linear.bias")->v();
   nn::apply_max_norm(net.param_list(), 1.0);
   for (const nn::Param<double>* p : net.param_list())
-    if (p->matrix) EXPECT_NEAR(p->W().norm(), 1.0, 1e-12) << p->name;
+    if (p->matrix) {
+      EXPECT_NEAR(p->W().norm(), 1.0, 1e-12) << p->name;
+    }
   EXPECT_EQ(net.find_param("input.linear.bias")->v(), bias_before);  // vectors untouched
   nn::apply_max_norm(net.param_list(), 0.1, true);
   const auto W = net.find_param("output.weight")->W();
