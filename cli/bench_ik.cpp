@@ -1,9 +1,13 @@
-// `stickbot bench ik`: whole-body retargeting IK speed (frames/s, per-frame latency) and a
-// single-chain pose IK comparable with ../shared/bench/kdl_peer.cpp ikbench.
+// `stickbot bench ik`: whole-body retargeting IK speed (frames/s, per-frame latency) on a
+// synthetic 15-task case and on the realistic one — the full G1 map (18 positions, 8 directions,
+// two foot contacts, balance) driven by HDM05 clips from ../shared (or --shared DIR; skipped
+// when absent) — and a single-chain pose IK comparable with ../shared/bench/kdl_peer.cpp ikbench.
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 #include <thread>
 #include <time.h>
@@ -12,7 +16,12 @@
 #include "cli/commands.h"
 #include "infer/ik/ik_solver.h"
 #include "infer/kinematics/forward_kinematics.h"
+#include "data/amc.h"
+#include "data/asf.h"
+#include "infer/retarget/human_from_clip.h"
+#include "infer/retarget/retargeter.h"
 #include "infer/robot/robot_library.h"
+#include "infer/robot/urdf_loader.h"
 
 namespace stickbot::cli {
 
@@ -22,7 +31,7 @@ using namespace stickbot::infer;
 using clock_type = std::chrono::steady_clock;
 
 struct BenchIkOptions {
-  std::string robot = "g1";
+  std::string robot = "g1", shared;
   int threads = 2, frames = 300, chain_solves = 2000;
   double seconds = 3;
   bool json = false;
@@ -161,6 +170,77 @@ void bench_wholebody(const BenchIkOptions& o) {
   }
 }
 
+std::string find_shared(const std::string& given) {
+  namespace fs = std::filesystem;
+  if (!given.empty()) return given;
+  if (const char* e = std::getenv("STICKBOT_SHARED")) return e;
+  for (fs::path d = fs::current_path(); !d.empty(); d = d.parent_path()) {
+    if (fs::is_directory(d / "shared" / "data")) return (d / "shared").string();
+    if (fs::is_directory(d / ".." / "shared" / "data")) return fs::canonical(d / ".." / "shared").string();
+    if (d == d.root_path()) break;
+  }
+  return "";
+}
+
+// The realistic case: Retargeter::step with the G1 map on HDM05 clips at 30 fps, one thread.
+// Each pass recalibrates (the solver restarts from the rest pose); CPU time per frame.
+void bench_fullmap(const BenchIkOptions& o) {
+  const std::string shared = find_shared(o.shared);
+  const std::string hdm = shared + "/data/hdm05";
+  const char* clips[][2] = {{"HDM_bd_throwBasketball_001_120.amc", "HDM_bd.asf"},
+                            {"HDM_bd_squat1Reps_001_120.amc", "HDM_bd.asf"},
+                            {"HDM_bd_kickLFront1Reps_001_120.amc", "HDM_bd.asf"}};
+  if (shared.empty() || !std::filesystem::exists(hdm + "/amc/" + clips[0][0])) {
+    std::fprintf(stderr, "stickbot bench ik: ../shared/data/hdm05 not found (give --shared DIR); full-map case skipped\n");
+    return;
+  }
+  const RobotSpec spec = resolve_robot("g1");
+  RetargetMap map = load_map_file(spec.map);
+  const RobotModel m = load_urdf_file(spec.urdf, {map.floating_base});
+  map.bind(m);
+  std::vector<HumanMotion> motions;
+  for (const auto& c : clips) {
+    const data::AcclaimSkeleton asf = data::read_asf(hdm + "/asf/" + c[1]);
+    motions.push_back(human_motion_from_clip(data::read_amc(hdm + "/amc/" + c[0], asf, 120)).resampled(30));
+  }
+  std::vector<double> wall_us, cpu_us;
+  long long frames = 0;
+  double busy = 0;
+  const auto t0 = clock_type::now();
+  int tasks = 0;
+  do {
+    for (const HumanMotion& h : motions) {
+      Retargeter r(m, map, h.names, h.twist_names, 30);
+      tasks = int(r.tasks().positions.size() + r.tasks().directions.size() + r.tasks().contacts.size());
+      r.calibrate(&h.at(0, 0));
+      IkState st = r.initial_state();
+      for (int f = 0; f < h.frames; ++f) {
+        const auto a = clock_type::now();
+        const double c = thread_cpu_us();
+        r.step(&h.at(f, 0), nullptr, st);
+        cpu_us.push_back(thread_cpu_us() - c);
+        wall_us.push_back(std::chrono::duration<double, std::micro>(clock_type::now() - a).count());
+        busy += wall_us.back() * 1e-6;
+        ++frames;
+      }
+    }
+  } while (std::chrono::duration<double>(clock_type::now() - t0).count() < o.seconds);
+  const nlohmann::json e = {{"robot", m.name},
+                            {"map", "models/retarget/g1_29dof.map.json"},
+                            {"tasks", tasks},
+                            {"positions", map.positions.size() + 1},
+                            {"directions", map.directions.size()},
+                            {"contacts", map.contacts.size()},
+                            {"balance", map.balance},
+                            {"clips", "HDM05 bd throwBasketball_001, squat1Reps_001, kickLFront1Reps_001 at 30 fps"}};
+  print_bench({"case", "g1_fullmap_hdm05", "frames_per_s", 1, double(frames) / busy, 1, e}, o.json);
+  print_bench({"case", "g1_fullmap_hdm05", "frame_us_p50", 1, percentile(wall_us, 0.5), 1, e}, o.json);
+  print_bench({"case", "g1_fullmap_hdm05", "frame_us_p99", 1, percentile(wall_us, 0.99), 1, e}, o.json);
+  print_bench({"case", "g1_fullmap_hdm05", "frame_cpu_us_p50", 1, percentile(cpu_us, 0.5), 1, e}, o.json);
+  print_bench({"case", "g1_fullmap_hdm05", "frame_cpu_us_p99", 1, percentile(cpu_us, 0.99), 1, e}, o.json);
+  print_bench({"case", "g1_fullmap_hdm05", "frame_cpu_us_max", 1, percentile(cpu_us, 1.0), 1, e}, o.json);
+}
+
 // One chain, full pose (position + two axes), solved to convergence from a seed 0.1 rad away:
 // the same problem as kdl_peer ikbench (ChainIkSolverPos_LMA, weights 1,1,1,0.1,0.1,0.1).
 void bench_chain(const BenchIkOptions& o) {
@@ -234,9 +314,11 @@ void add_bench_ik(CLI::App& bench) {
   cmd->add_option("--frames", o->frames, "frames per synthetic clip")->check(CLI::PositiveNumber);
   cmd->add_option("--seconds", o->seconds, "seconds per measurement")->check(CLI::PositiveNumber);
   cmd->add_option("--chain-solves", o->chain_solves, "random targets for the chain case")->check(CLI::PositiveNumber);
+  cmd->add_option("--shared", o->shared, "folder with data/hdm05 for the full-map case (default: ../shared)");
   cmd->add_flag("--json", o->json, "JSON lines like ../shared/bench peers");
   cmd->callback([o] {
     bench_wholebody(*o);
+    bench_fullmap(*o);
     bench_chain(*o);
   });
 }

@@ -27,7 +27,7 @@ using namespace stickbot::infer;
 struct RetargetCliOptions {
   std::string input, asf, sequence, robot, map, out, format = "unitree-csv", metrics, scaling;
   bool auto_map = false, offline = false, json = false, no_balance = false;
-  double fps = 30, input_fps = 120, balance_weight = -1;
+  double fps = 30, input_fps = 120, balance_weight = -1, lift_lookahead = -1;
   int calib_frame = 0;
 };
 
@@ -79,6 +79,7 @@ void run(const RetargetCliOptions& o) {
   ro.fps = o.fps;
   ro.calibration_frame = o.calib_frame;
   ro.offline = o.offline;
+  if (o.lift_lookahead >= 0) ro.lift_lookahead_s = o.lift_lookahead;
   const RetargetResult res = retarget_sequence(model, map, motion, ro);
   // the task layout for metrics (same as the solver's)
   Retargeter layout(model, map, motion.names, motion.twist_names, o.fps);
@@ -115,6 +116,8 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_option("--scaling", o->scaling, "override the map: per_limb | height | shoulder_width | none");
   cmd->add_flag("--no-balance", o->no_balance, "disable the CoM support-polygon correction");
   cmd->add_option("--balance-weight", o->balance_weight, "override the map's CoM correction weight");
+  cmd->add_option("--lift-lookahead", o->lift_lookahead, "seconds over which weight shifts off a foot before it lifts (0: off)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", o->out, "trajectory file (written whole or not at all)");
   cmd->add_option("--format", o->format, "unitree-csv | csv | json | h5")
       ->check(CLI::IsMember({"unitree-csv", "csv", "json", "h5"}));

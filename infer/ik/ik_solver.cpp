@@ -25,7 +25,7 @@ IkSolver::IkSolver(const RobotModel& model, IkSettings settings)
     : model_(model),
       settings_(settings),
       data_(model),
-      qp_(model.nv()),
+      qp_(model.nv(), kMaxBalanceRows),
       H_(model.nv(), model.nv()),
       J6_(6, model.nv()),
       J3_(3, model.nv()),
@@ -33,7 +33,9 @@ IkSolver::IkSolver(const RobotModel& model, IkSettings settings)
       g_(model.nv()),
       lo_(model.nv()),
       hi_(model.nv()),
-      dx_(model.nv()) {
+      dx_(model.nv()),
+      C_(kMaxBalanceRows, model.nv()),
+      d_(kMaxBalanceRows) {
   prev_.q = Eigen::VectorXd::Zero(model.nq());
 }
 
@@ -56,10 +58,10 @@ void IkSolver::accumulate(const Eigen::MatrixXd& A, const Eigen::VectorXd& e, do
   g_.noalias() += w * A.transpose() * e;
 }
 
-void IkSolver::bounds(const IkTasks& tasks, const IkState& state) {
+void IkSolver::bounds(const IkTasks& tasks, const IkState& state, double radius) {
   const int b = model_.base_dofs();
-  lo_.head(b).setConstant(-settings_.max_step);
-  hi_.head(b).setConstant(settings_.max_step);
+  lo_.head(b).setConstant(-radius);
+  hi_.head(b).setConstant(radius);
   const double m = settings_.limit_margin;
   for (int i = 0; i < model_.nq(); ++i) {
     const Joint& j = model_.joints[i];
@@ -75,8 +77,8 @@ void IkSolver::bounds(const IkTasks& tasks, const IkState& state) {
     // the current iterate is feasible; keep 0 inside for numerical safety. The trust region
     // (max_step) keeps each Gauss-Newton step where the linearisation holds, so held feet do
     // not slide through the second-order error of large joint steps.
-    lo_[b + i] = std::max(std::min(lo - state.q[i], 0.0), -settings_.max_step);
-    hi_[b + i] = std::min(std::max(hi - state.q[i], 0.0), settings_.max_step);
+    lo_[b + i] = std::max(std::min(lo - state.q[i], 0.0), -radius);
+    hi_[b + i] = std::min(std::max(hi - state.q[i], 0.0), radius);
     if (!tasks.locked.empty() && tasks.locked[i]) lo_[b + i] = hi_[b + i] = lo - state.q[i];
   }
 }
@@ -85,33 +87,133 @@ void IkSolver::build_support(const IkTasks& tasks, SupportPolygon& polygon) cons
   polygon.clear();
   // An anchored foot supports where it is held (its anchors), not where the current iterate
   // has it: otherwise pulling the CoM would drag the feet and their polygon along with it.
+  auto point = [&](const ContactTask& c, size_t k) {
+    return c.anchored ? Eigen::Vector2d(c.anchors[k].head<2>())
+                      : Eigen::Vector2d(data_.link_pose[c.link].act(c.sole_points[k]).head<2>());
+  };
+  // Feet giving partial support shrink towards the centroid of the best-supporting feet.
+  double best = -1;
+  for (const ContactTask& c : tasks.contacts)
+    if (c.in_contact) best = std::max(best, c.support);
+  if (best < 0) return polygon.build();
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (const ContactTask& c : tasks.contacts) {
+    if (!c.in_contact || c.support < best) continue;
+    for (size_t k = 0; k < c.sole_points.size(); ++k) centre += point(c, k), ++n;
+  }
+  centre /= double(std::max(n, 1));
   for (const ContactTask& c : tasks.contacts) {
     if (!c.in_contact) continue;
-    for (size_t k = 0; k < c.sole_points.size(); ++k)
-      polygon.add(c.anchored ? Eigen::Vector2d(c.anchors[k].head<2>())
-                             : Eigen::Vector2d(data_.link_pose[c.link].act(c.sole_points[k]).head<2>()));
+    const double s = c.support >= best ? 1.0 : std::clamp(c.support, 0.0, 1.0);
+    for (size_t k = 0; k < c.sole_points.size(); ++k) polygon.add(centre + s * (point(c, k) - centre));
   }
   polygon.build();
 }
 
-double IkSolver::balance_check(const IkTasks& tasks, Eigen::Vector2d& target) {
+int IkSolver::balance_rows(const IkTasks& tasks, double& margin) {
+  margin = 1;
   build_support(tasks, polygon_);
   if (polygon_.empty()) return 0;
+  center_of_mass(model_, data_);
   const Eigen::Vector2d c = data_.com.head<2>();
+  if (polygon_.size() < 3) {  // a point or a segment: nothing to be strictly inside of
+    margin = polygon_.margin(c);
+    return 0;
+  }
+  com_jacobian(model_, data_, J3_);
+  // a polygon too small for the margin is shrunk only half way to its centre
+  const double shrink = std::min(settings_.balance_margin, 0.5 * polygon_.inscribed_radius());
+  int m = 0;
+  auto row = [&](const Eigen::Vector2d& n, double h) {  // n . com <= h (n outward unit normal)
+    C_.row(m).noalias() = n.x() * J3_.row(0) + n.y() * J3_.row(1);
+    d_[m] = std::max(h - n.dot(c), -settings_.max_com_step);
+    ++m;
+  };
   if (settings_.inscribed_circle) {
     const Eigen::Vector2d o = polygon_.centre();
-    const double r = std::max(0.0, polygon_.inscribed_radius() - settings_.balance_margin);
-    const double d = (c - o).norm();
-    target = d > r ? Eigen::Vector2d(o + (c - o) * (r / d)) : c;
-    return r - d;
+    const double r = std::max(0.0, polygon_.inscribed_radius() - shrink);
+    margin = r - (c - o).norm();
+    constexpr int kSides = 12;  // regular 12-gon inscribed in the circle: inside it is inside the circle
+    for (int k = 0; k < kSides; ++k) {
+      const double th = (2 * k + 1) * M_PI / kSides;
+      const Eigen::Vector2d n(std::cos(th), std::sin(th));
+      row(n, n.dot(o) + r * std::cos(M_PI / kSides));
+    }
+    return m;
   }
-  target = polygon_.pull_inside(c, settings_.balance_margin);
-  return polygon_.margin(c) - settings_.balance_margin;
+  margin = polygon_.margin(c) - shrink;
+  for (int i = 0; i < polygon_.size() && m < kMaxBalanceRows; ++i) {
+    const Eigen::Vector2d& a = polygon_.vertex(i);
+    const Eigen::Vector2d e = polygon_.vertex((i + 1) % polygon_.size()) - a;
+    const double len = e.norm();
+    if (len < 1e-9) continue;
+    const Eigen::Vector2d n(e.y() / len, -e.x() / len);  // counter-clockwise hull: outward
+    row(n, n.dot(a) - shrink);
+  }
+  return m;
+}
+
+void IkSolver::build_qp(const IkTasks& tasks, const IkState& state) {
+  const int b = model_.base_dofs(), nq = model_.nq();
+  H_.setZero();
+  g_.setZero();
+  for (const PositionTask& t : tasks.positions) {
+    if (!t.active || t.weight <= 0) continue;
+    point_jacobian(model_, data_, t.link, t.local, J3_);
+    const Eigen::Vector3d e = t.target - data_.link_pose[t.link].act(t.local);
+    H_.noalias() += t.weight * J3_.transpose() * J3_;
+    g_.noalias() += t.weight * J3_.transpose() * e;
+  }
+  for (const DirectionTask& t : tasks.directions) {
+    if (!t.active || t.weight <= 0) continue;
+    frame_jacobian(model_, data_, t.link, Eigen::Vector3d::Zero(), J6_);
+    const Eigen::Vector3d v = data_.link_pose[t.link].R * t.local_axis;
+    // v' = v + w x v = v - [v]x w  =>  residual t - v - (-[v]x) Jw dx
+    Eigen::Matrix3d vx;
+    vx << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    A3_.noalias() = -vx * J6_.bottomRows<3>();
+    const Eigen::Vector3d e = t.target - v;
+    H_.noalias() += t.weight * A3_.transpose() * A3_;
+    g_.noalias() += t.weight * A3_.transpose() * e;
+  }
+  for (const ContactTask& c : tasks.contacts) {
+    for (size_t k = 0; k < c.sole_points.size(); ++k) {
+      const Eigen::Vector3d x = data_.link_pose[c.link].act(c.sole_points[k]);
+      if (c.in_contact && c.anchored) {
+        point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
+        const Eigen::Vector3d e = c.anchors[k] - x;
+        H_.noalias() += settings_.contact_weight * J3_.transpose() * J3_;
+        g_.noalias() += settings_.contact_weight * J3_.transpose() * e;
+      } else if (x.z() < tasks.floor_z || c.in_contact) {  // in contact, not anchored yet: flat on the floor
+        point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
+        H_.noalias() += settings_.floor_weight * J3_.row(2).transpose() * J3_.row(2);
+        g_.noalias() += settings_.floor_weight * (tasks.floor_z - x.z()) * J3_.row(2).transpose();
+      }
+    }
+  }
+  // posture and temporal terms, damping
+  const double lam = first_ ? 0.0 : settings_.temporal_weight;
+  for (int i = 0; i < nq; ++i) {
+    const double wp = tasks.posture_weight.size() ? tasks.posture_weight[i] : 0.0;
+    H_(b + i, b + i) += wp + lam + settings_.damping;
+    g_[b + i] += (wp ? wp * (tasks.posture[i] - state.q[i]) : 0.0) + lam * (prev_.q[i] - state.q[i]);
+  }
+  if (b) {
+    const Eigen::Vector3d dp = prev_.base.p - state.base.p;
+    const Eigen::Vector3d dr = rotation_vector(prev_.base.R * state.base.R.transpose());
+    for (int k = 0; k < 3; ++k) {
+      H_(k, k) += lam + settings_.damping;
+      H_(3 + k, 3 + k) += lam + settings_.damping;
+      g_[k] += lam * dp[k];
+      g_[3 + k] += lam * dr[k];
+    }
+  }
 }
 
 IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
   IkReport rep;
-  const int b = model_.base_dofs(), nq = model_.nq();
+  const int nq = model_.nq();
   if (first_) {
     for (int i = 0; i < nq; ++i) {
       const Joint& j = model_.joints[i];
@@ -142,93 +244,35 @@ IkReport IkSolver::solve(IkTasks& tasks, IkState& state) {
   }
 
   bool balance_on = false;
-  Eigen::Vector2d com_target = Eigen::Vector2d::Zero();
+  const bool balance = settings_.balance && !tasks.contacts.empty();
   const int iterations = first_frame ? std::max(settings_.max_iterations, settings_.first_frame_iterations) : settings_.max_iterations;
-  // Balance is a one-sided condition: the CoM term is added only in iterations that start with
-  // the CoM outside the shrunk region; if the last regular iteration still ends outside, up to
-  // `balance_extra_iterations` more are run (the margin gives hysteresis against chattering).
+  // Up to `balance_extra_iterations` more steps while the CoM is still outside the polygon.
+  // Trust region: every step is bounded by max_step per variable (where the linearisation holds,
+  // so held feet do not slide through the second-order error of large joint steps). Steps are
+  // not undone or shortened by a merit test: with contact weights of 1e6 such a test rejects the
+  // good steps too (second-order foot motion, the Maratos effect) and stalls the arms in fast
+  // motion; the next step repairs the feet.
   for (int it = 0; it < iterations + settings_.balance_extra_iterations; ++it) {
     if (it > 0) forward_kinematics(model_, data_, state.base, state.q);
-    double balance_margin_now = 1;
-    Eigen::Vector2d balance_target = Eigen::Vector2d::Zero();
-    if (settings_.balance && !tasks.contacts.empty()) {
-      center_of_mass(model_, data_);
-      balance_margin_now = balance_check(tasks, balance_target);
+    double margin = 1;
+    const int rows = balance ? balance_rows(tasks, margin) : 0;
+    if (it >= iterations && !(margin < -settings_.balance_margin)) break;
+    build_qp(tasks, state);
+    bounds(tasks, state, settings_.max_step);
+    int qi = qp_.solve(H_, g_, lo_, hi_, C_, d_, rows, dx_);
+    if (qi == InequalityQp::kInfeasible) {
+      // the velocity bounds cannot move the CoM in that far this step: only keep it from
+      // getting worse (dx = 0 is feasible then)
+      for (int k = 0; k < rows; ++k) d_[k] = std::max(d_[k], 0.0);
+      qi = qp_.solve(H_, g_, lo_, hi_, C_, d_, rows, dx_);
     }
-    if (it >= iterations && !(balance_margin_now < -settings_.balance_margin)) break;  // extra only while outside the polygon
-    H_.setZero();
-    g_.setZero();
-    for (const PositionTask& t : tasks.positions) {
-      if (!t.active || t.weight <= 0) continue;
-      point_jacobian(model_, data_, t.link, t.local, J3_);
-      const Eigen::Vector3d e = t.target - data_.link_pose[t.link].act(t.local);
-      H_.noalias() += t.weight * J3_.transpose() * J3_;
-      g_.noalias() += t.weight * J3_.transpose() * e;
-    }
-    for (const DirectionTask& t : tasks.directions) {
-      if (!t.active || t.weight <= 0) continue;
-      frame_jacobian(model_, data_, t.link, Eigen::Vector3d::Zero(), J6_);
-      const Eigen::Vector3d v = data_.link_pose[t.link].R * t.local_axis;
-      // v' = v + w x v = v - [v]x w  =>  residual t - v - (-[v]x) Jw dx
-      Eigen::Matrix3d vx;
-      vx << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-      A3_.noalias() = -vx * J6_.bottomRows<3>();
-      const Eigen::Vector3d e = t.target - v;
-      H_.noalias() += t.weight * A3_.transpose() * A3_;
-      g_.noalias() += t.weight * A3_.transpose() * e;
-    }
-    for (const ContactTask& c : tasks.contacts) {
-      for (size_t k = 0; k < c.sole_points.size(); ++k) {
-        const Eigen::Vector3d x = data_.link_pose[c.link].act(c.sole_points[k]);
-        if (c.in_contact && c.anchored) {
-          point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
-          const Eigen::Vector3d e = c.anchors[k] - x;
-          H_.noalias() += settings_.contact_weight * J3_.transpose() * J3_;
-          g_.noalias() += settings_.contact_weight * J3_.transpose() * e;
-        } else if (x.z() < tasks.floor_z || c.in_contact) {  // in contact, not anchored yet: flat on the floor
-          point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
-          H_.noalias() += settings_.floor_weight * J3_.row(2).transpose() * J3_.row(2);
-          g_.noalias() += settings_.floor_weight * (tasks.floor_z - x.z()) * J3_.row(2).transpose();
-        }
-      }
-    }
-    // Once the CoM has been outside in this frame the term stays on (holding the CoM where it
-    // is once inside): switching it off again lets tracking pull it straight back out, and the
-    // iterations oscillate instead of converging.
-    if (balance_margin_now < 0 || (balance_on && settings_.balance && !tasks.contacts.empty())) {
-      {
-        balance_on = true;
-        com_target = balance_margin_now < 0 ? balance_target : Eigen::Vector2d(data_.com.head<2>());
-        com_jacobian(model_, data_, J3_);
-        // at most max_com_step per iteration: when the region is too small to reach (a narrow
-        // single foot) the correction degrades gracefully instead of wrecking the pose
-        Eigen::Vector2d e = com_target - data_.com.head<2>();
-        if (e.norm() > settings_.max_com_step) e *= settings_.max_com_step / e.norm();
-        H_.noalias() += settings_.balance_weight * J3_.topRows<2>().transpose() * J3_.topRows<2>();
-        g_.noalias() += settings_.balance_weight * J3_.topRows<2>().transpose() * e;
-      }
-    }
-    // posture and temporal terms, damping
-    const double lam = first_ ? 0.0 : settings_.temporal_weight;
-    for (int i = 0; i < nq; ++i) {
-      const double wp = tasks.posture_weight.size() ? tasks.posture_weight[i] : 0.0;
-      H_(b + i, b + i) += wp + lam + settings_.damping;
-      g_[b + i] += (wp ? wp * (tasks.posture[i] - state.q[i]) : 0.0) + lam * (prev_.q[i] - state.q[i]);
-    }
-    if (b) {
-      const Eigen::Vector3d dp = prev_.base.p - state.base.p;
-      const Eigen::Vector3d dr = rotation_vector(prev_.base.R * state.base.R.transpose());
-      for (int k = 0; k < 3; ++k) {
-        H_(k, k) += lam + settings_.damping;
-        H_(3 + k, 3 + k) += lam + settings_.damping;
-        g_[k] += lam * dp[k];
-        g_[3 + k] += lam * dr[k];
-      }
-    }
-    bounds(tasks, state);
-    const int qi = qp_.solve(H_, g_, lo_, hi_, dx_);
     rep.qp_iterations += std::max(qi, 0);
     if (qi < 0) break;
+    if (rows) {
+      bool binding = margin < 0;
+      for (int k = 0; k < rows && !binding; ++k) binding = qp_.row_multiplier(k) > 0;
+      balance_on |= binding;
+    }
     integrate(model_, state, dx_);
     rep.iterations = it + 1;
     if (dx_.cwiseAbs().maxCoeff() < settings_.step_tolerance) break;

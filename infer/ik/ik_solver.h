@@ -1,19 +1,26 @@
 // infer/ik/ik_solver.h — per-frame whole-body inverse kinematics.
 //
 // Each frame is a few Gauss-Newton steps, warm-started from the previous frame's solution. Each
-// step solves the box-constrained QP (infer/ik/box_qp.h)
+// step solves the dense inequality QP (infer/ik/inequality_qp.h)
 //
 //   min_dx  sum_tasks w |J dx - e|^2  +  lambda |x + dx - x_prev|^2  +  sum_i wp_i (q_i + dx_i - qref_i)^2
-//           + mu |dx|^2  (+ balance w_b |Jcom_xy dx - (c* - c)|^2 when the CoM leaves the region)
+//           + mu |dx|^2
 //   s.t.    q_lo <= q + dx <= q_hi                       joint position limits (hard)
 //           |q + dx - q_prev| <= v_max * dt * vel_scale  joint velocity limits (hard)
+//           n_e . (c + Jcom_xy dx) <= h_e - margin       balance: one row per support-polygon edge
 //
 // lambda is HUMROB's temporal term E_r, mu a Levenberg-Marquardt damping that keeps the step
-// well-posed at singularities. Balance (legged robots): the floor projection of the CoM must lie
-// in the support polygon of the feet in contact shrunk by `balance_margin` (or its inscribed
-// circle); when it does not, a CoM task pulls it back inside, and the solver's legs, hips,
-// ankles and waist move to satisfy it while the contact feet are held in place (no sliding) and
-// kept above the floor.
+// well-posed at singularities. Balance (legged robots, HUMROB Eq. 27-28): the floor projection
+// of the CoM must lie in the support polygon of the feet in contact shrunk by `balance_margin`
+// (or in its inscribed circle, as a 12-gon inside it). The polygon edges enter every step as hard
+// linear inequalities on the CoM linearised with its Jacobian — not as a penalty, which either
+// lets the CoM out or, made sticky, drags the whole pose (tracking) towards a CoM target. When
+// the CoM starts a step outside, each edge asks for at most `max_com_step` of inward motion (a
+// foot lifting with the CoM far outside is corrected over a few steps instead of wrecking the
+// pose); when even that is infeasible under the velocity bounds, the step only keeps the CoM from
+// getting worse. Extra steps (`balance_extra_iterations`) run while the CoM is still outside.
+// A contact with `support` < 1 is held in place but gives less support: its sole points shrink
+// towards the fully supporting feet (weight shifted before the foot lifts).
 //
 // The floating base (if the model has one) is part of the unknowns; it is not velocity-bounded.
 // State in/out: IkState (base pose + q). solve() does not allocate once constructed.
@@ -21,7 +28,7 @@
 
 #include <Eigen/Core>
 
-#include "infer/ik/box_qp.h"
+#include "infer/ik/inequality_qp.h"
 #include "infer/ik/ik_tasks.h"
 #include "infer/ik/support_polygon.h"
 #include "infer/robot/robot_data.h"
@@ -48,9 +55,9 @@ struct IkSettings {
   bool balance = false;
   bool inscribed_circle = false;
   double balance_margin = 0.01;   // m inside the polygon edge
-  double balance_weight = 1e3;
+  double balance_weight = 1e3;    // unused per frame (hard constraints); kept for the settings' users
   int balance_extra_iterations = 4;
-  double max_com_step = 0.02;     // m of CoM correction per iteration
+  double max_com_step = 0.02;     // m of inward CoM motion asked per iteration when outside
   double contact_weight = 1e6;  // contacts dominate: balance must move the body over the feet, not slide them
   double floor_weight = 1e6;
 };
@@ -85,17 +92,22 @@ class IkSolver {
 
  private:
   void accumulate(const Eigen::MatrixXd& A, const Eigen::VectorXd& e, double w);  // rows of A
-  void bounds(const IkTasks& tasks, const IkState& state);
-  double balance_check(const IkTasks& tasks, Eigen::Vector2d& target);
+  void bounds(const IkTasks& tasks, const IkState& state, double radius);
+  void build_qp(const IkTasks& tasks, const IkState& state);  // H_, g_ of the tasks at the current FK
+  // Balance rows of the QP for the current FK (C_, d_); returns their count and the CoM margin.
+  int balance_rows(const IkTasks& tasks, double& margin);
 
   const RobotModel& model_;
   IkSettings settings_;
   RobotData data_;
-  BoxQp qp_;
+  static constexpr int kMaxBalanceRows = 16;
+  InequalityQp qp_;
   bool first_ = true;
   IkState prev_;
   Eigen::MatrixXd H_, J6_, J3_, A3_;
   Eigen::VectorXd g_, lo_, hi_, dx_;
+  Eigen::MatrixXd C_;
+  Eigen::VectorXd d_;
   SupportPolygon polygon_;
 };
 

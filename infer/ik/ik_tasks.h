@@ -40,6 +40,9 @@ struct ContactTask {
   int link = -1;
   std::vector<Eigen::Vector3d> sole_points;  // link frame, the corners of the sole
   bool in_contact = false;
+  // Share of support this foot gives to the balance polygon while in contact: 1 full, 0 none
+  // (held, but the CoM must already be over the other feet: set ahead of a lift-off).
+  double support = 1;
   // Internal to the solver: where each sole point touched down (world; z = floor). Sized like
   // sole_points at setup.
   std::vector<Eigen::Vector3d> anchors;

@@ -66,8 +66,12 @@ HumanMotion HumanMotion::resampled(double new_fps) const {
     const int a = std::min(int(std::floor(s)), frames - 1), b = std::min(a + 1, frames - 1);
     const double w = s - a;
     for (size_t k = 0; k < names.size(); ++k) out.at(t, int(k)) = (1 - w) * at(a, int(k)) + w * at(b, int(k));
-    for (size_t i = 0; i < twist_names.size(); ++i)
-      out.twists[size_t(t) * twist_names.size() + i] = (1 - w) * twist(a, int(i)) + w * twist(b, int(i));
+    for (size_t i = 0; i < twist_names.size(); ++i) {
+      // angles: along the shorter way round, back into (-pi, pi] (a label crossing +-pi must
+      // not sweep through 0)
+      const double ta = twist(a, int(i)), d = std::remainder(twist(b, int(i)) - ta, 2 * M_PI);
+      out.twists[size_t(t) * twist_names.size() + i] = std::remainder(ta + w * d, 2 * M_PI);
+    }
   }
   return out;
 }

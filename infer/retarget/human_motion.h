@@ -5,8 +5,10 @@
 //   positions[t * K + k]: keypoint k at frame t, metres, world frame with z up (any heading,
 //   any origin; the retargeter aligns the first frame's heading to the robot's +x).
 //   twists[t * T + i]: longitudinal rotation of limb twist_names[i] at frame t (radians), or
-//   empty. Its meaning: the angle, about the limb's direction, from the limb's reference
-//   perpendicular (see infer/retarget/retarget_map.h, "twist") to the tracked one.
+//   empty: the data layer's swing-twist label (data/labels.h; names l_upperarm, r_upperarm,
+//   l_forearm, r_forearm, l_thigh, r_thigh, l_shank, r_shank), i.e. what a rotation model
+//   predicts. The retargeter rebuilds the limb's roll from it (infer/retarget/limb_twist.h)
+//   for the map directions that name a "twist" (see infer/retarget/retarget_map.h).
 //   Canonical keypoint names used by the maps in models/retarget: pelvis, spine, chest, neck,
 //   head, head_top, l_/r_ shoulder, elbow, wrist, hand, thumb, hip, knee, ankle, toe.
 //   validate() throws std::invalid_argument for non-finite values ("frame 12 keypoint
@@ -37,7 +39,7 @@ struct HumanMotion {
   void validate() const;
   // Every `step`-th frame (fps divided accordingly), for resampling 120 Hz mocap to 30 Hz.
   HumanMotion decimated(int step) const;
-  // Resampled to `fps` by linear interpolation in time (twists too).
+  // Resampled to `fps` by linear interpolation in time (twists too, the shorter way round).
   HumanMotion resampled(double fps) const;
 };
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "infer/kinematics/forward_kinematics.h"
+#include "infer/retarget/limb_twist.h"
 
 namespace stickbot::infer {
 
@@ -70,6 +71,12 @@ HumanScaler::HumanScaler(const RobotModel& model, const RetargetMap& map, const 
 
   const int D = int(map.directions.size());
   dir_from_.assign(D, -1), dir_to_.assign(D, -1), dir_ofrom_.assign(D, -1), dir_oto_.assign(D, -1), dir_twist_.assign(D, -1);
+  dir_limb_.assign(D, -1);
+  for (int l = 0; l < kTwistLimbs; ++l) {
+    limb_from_[l] = find(twist_limb(l).from);
+    limb_to_[l] = find(twist_limb(l).to);
+    limb_twist_[l] = -1;
+  }
   for (int i = 0; i < D; ++i) {
     const MapDirection& d = map.directions[i];
     const std::string who = "directions[" + std::to_string(i) + "]";
@@ -128,12 +135,36 @@ Eigen::Matrix3d HumanScaler::body_frame(const Eigen::Vector3d* k, const Eigen::M
 }
 
 void HumanScaler::set_twist_names(const std::vector<std::string>& twist_names) {
+  for (int l = 0; l < kTwistLimbs; ++l) {
+    limb_twist_[l] = -1;
+    for (size_t k = 0; k < twist_names.size(); ++k)
+      if (twist_names[k] == kTwistLimbNames[size_t(l)]) limb_twist_[l] = int(k);
+  }
   for (size_t i = 0; i < map_.directions.size(); ++i) {
     dir_twist_[i] = -1;
-    if (map_.directions[i].twist.empty() || dir_from_[i] < 0) continue;
+    dir_limb_[i] = -1;
+    if (map_.directions[i].twist.empty()) continue;
     for (size_t k = 0; k < twist_names.size(); ++k)
       if (twist_names[k] == map_.directions[i].twist) dir_twist_[i] = int(k);
+    const int limb = find_twist_limb(map_.directions[i].twist);
+    if (dir_twist_[i] >= 0 && limb >= 0 && limb_chain_ok(limb)) dir_limb_[i] = limb;
   }
+}
+
+bool HumanScaler::limb_chain_ok(int limb) const {
+  for (int l = limb; l >= 0; l = twist_limb(l).parent_limb)
+    if (limb_from_[l] < 0 || limb_to_[l] < 0) return false;
+  const bool chest = twist_limb(limb).chest;
+  const int a = chest ? lsho_ : lhip_, b = chest ? rsho_ : rhip_;
+  return a >= 0 && b >= 0 && (chest_ >= 0 || neck_ >= 0);
+}
+
+Eigen::Matrix3d HumanScaler::limb_frame_of(const Eigen::Vector3d* k, const double* twists, int limb) const {
+  const TwistLimb& L = twist_limb(limb);
+  const Eigen::Matrix3d parent = L.parent_limb >= 0 ? limb_frame_of(k, twists, L.parent_limb)
+                                                    : body_frame(k, Eigen::Matrix3d::Identity(), L.chest);
+  const double th = limb_twist_[limb] >= 0 ? twists[limb_twist_[limb]] : 0.0;
+  return limb_frame(parent, L.rest_axis, k[limb_to_[limb]] - k[limb_from_[limb]], th);
 }
 
 Eigen::Matrix3d HumanScaler::heading(const Eigen::Vector3d* k) const {
@@ -231,7 +262,14 @@ void HumanScaler::targets(const Eigen::Vector3d* k, const double* twists, Eigen:
     out_pos[i] = work_[i];
   }
   for (size_t i = 0; i < map_.directions.size(); ++i) {
-    if (dir_from_[i] < 0) continue;
+    if (uses_twist(int(i), twists != nullptr)) {
+      out_dir[i] = R * limb_reference(limb_frame_of(k, twists, dir_limb_[i]));
+      continue;
+    }
+    if (dir_from_[i] < 0) {
+      out_dir[i] = Eigen::Vector3d::Zero();  // inactive (a twist-only direction without twists)
+      continue;
+    }
     Eigen::Vector3d v = R * (k[dir_to_[i]] - k[dir_from_[i]]);
     if (dir_ofrom_[i] >= 0) {
       Eigen::Vector3d u = R * (k[dir_oto_[i]] - k[dir_ofrom_[i]]);
@@ -239,10 +277,6 @@ void HumanScaler::targets(const Eigen::Vector3d* k, const double* twists, Eigen:
       if (un > 1e-9) {
         u /= un;
         v -= v.dot(u) * u;
-        if (twists && dir_twist_[i] >= 0) {
-          const double th = twists[dir_twist_[i]];
-          v = std::cos(th) * v + std::sin(th) * u.cross(v);
-        }
       }
     }
     const double n = v.norm();

@@ -16,7 +16,11 @@
 // keypoint tree, each human segment vector scaled by its factor. Fixed base — the human is
 // expressed in its own per-frame pelvis heading frame (the G1 teleoperation report's pelvis
 // frame) and hung from the robot root's rest position. Direction targets use the aligned
-// (unscaled) human vectors. No allocation after construction.
+// (unscaled) human vectors. A direction that names a limb "twist" takes, when the input carries
+// twists and lacks the direction's own keypoints (no thumbs), the limb's reference perpendicular
+// rebuilt from the limb chain's keypoints and twists (infer/retarget/limb_twist.h: the data
+// layer's swing-twist convention); with its keypoints present the keypoints decide and the twist
+// is not added on top (they already show the roll). No allocation after construction.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,7 +50,7 @@ class HumanScaler {
   Eigen::Vector3d aligned(const Eigen::Vector3d& p) const { return align_R_ * p + align_t_; }
 
   bool position_active(int i) const { return pos_keypoint_[i] >= 0; }
-  bool direction_active(int i) const { return dir_from_[i] >= 0; }
+  bool direction_active(int i) const { return dir_from_[i] >= 0 || dir_limb_[i] >= 0; }
   const Pose& rest_base() const { return rest_base_; }
   double root_scale() const { return root_scale_; }
   const std::vector<double>& segment_scales() const { return scale_; }
@@ -60,6 +64,13 @@ class HumanScaler {
   std::vector<int> pos_keypoint_, pos_parent_;  // parent: map position index, -1 = root
   std::vector<int> order_;                      // map positions, parents first
   std::vector<int> dir_from_, dir_to_, dir_ofrom_, dir_oto_, dir_twist_;
+  std::vector<int> dir_limb_;                   // twist limb whose rebuilt frame may drive it, -1 = none
+  int limb_from_[8], limb_to_[8], limb_twist_[8];  // per twist limb: keypoints, input twist (-1 = 0 rad)
+  bool limb_chain_ok(int limb) const;
+  Eigen::Matrix3d limb_frame_of(const Eigen::Vector3d* k, const double* twists, int limb) const;
+  bool uses_twist(int i, bool have_twists) const {
+    return have_twists && dir_limb_[i] >= 0 && dir_from_[i] < 0;
+  }
   std::vector<std::vector<int>> contact_kp_;    // per map contact, the input keypoints present
   std::vector<double> scale_;
   std::vector<Eigen::Vector3d> robot_point_;    // rest-pose robot points of map positions

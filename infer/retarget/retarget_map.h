@@ -3,8 +3,10 @@
 //
 // A map names, for one robot:
 //   positions   human keypoint -> point on a robot link (link frame offset, m), weight
-//   directions  human vector (keypoint a -> b, optionally made orthogonal to another vector and
-//               rotated by a limb twist angle) -> unit axis on a robot link, weight
+//   directions  human vector (keypoint a -> b, optionally made orthogonal to another vector; or,
+//               for a direction naming a limb "twist" when the input has twists and lacks a or
+//               b, the limb's rebuilt reference perpendicular, infer/retarget/limb_twist.h)
+//               -> unit axis on a robot link, weight
 //   contacts    robot foot links with their sole corners and the human keypoints of that foot
 //   root        the human keypoint that drives the floating base (pelvis)
 //   locked joints, posture targets and weight, scaling mode, balance and IK settings

@@ -116,7 +116,32 @@ IkState Retargeter::initial_state() const {
   return s;
 }
 
+Eigen::Vector3d Retargeter::foot_centre(const Eigen::Vector3d* k, size_t c, double& lowest) const {
+  const auto& kp = scaler_.contact_keypoints()[c];
+  lowest = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (int i : kp) {
+    const Eigen::Vector3d a = scaler_.aligned(k[i]);
+    lowest = std::min(lowest, a.z());
+    centre += a;
+  }
+  return centre / double(kp.size());
+}
+
+void Retargeter::detect_contacts(const Eigen::Vector3d* k, const Eigen::Vector3d* prev, char* in_contact) const {
+  for (size_t c = 0; c < tasks_.contacts.size(); ++c) {
+    double z, unused;
+    const Eigen::Vector3d centre = foot_centre(k, c, z);
+    const double speed = prev ? (centre - foot_centre(prev, c, unused)).head<2>().norm() / dt_ : 0.0;
+    in_contact[c] = z - foot_ref_z_[c] < map_.contact_height && speed < map_.contact_speed;
+  }
+}
+
 IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkState& state) {
+  return step(k, twists, state, nullptr);
+}
+
+IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkState& state, const double* support) {
   scaler_.targets(k, twists, pos_targets_.data(), dir_targets_.data(), root_target_);
   for (size_t i = 0; i < pos_targets_.size(); ++i) {
     tasks_.positions[i].active = scaler_.position_active(int(i));
@@ -128,19 +153,13 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
     tasks_.directions[i].target = dir_targets_[i];
   }
   // Foot contacts from the human: low (near its standing height) and slow.
-  const auto& ckp = scaler_.contact_keypoints();
-  for (size_t c = 0; c < ckp.size(); ++c) {
-    double z = std::numeric_limits<double>::infinity();
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (int kp : ckp[c]) {
-      const Eigen::Vector3d a = scaler_.aligned(k[kp]);
-      z = std::min(z, a.z());
-      centre += a;
-    }
-    centre /= double(ckp[c].size());
+  for (size_t c = 0; c < tasks_.contacts.size(); ++c) {
+    double z;
+    const Eigen::Vector3d centre = foot_centre(k, c, z);
     const double speed = have_prev_ ? (centre - prev_foot_[c]).head<2>().norm() / dt_ : 0.0;
     prev_foot_[c] = centre;
     tasks_.contacts[c].in_contact = z - foot_ref_z_[c] < map_.contact_height && speed < map_.contact_speed;
+    tasks_.contacts[c].support = support ? support[c] : 1.0;
   }
   have_prev_ = true;
   return solver_.solve(tasks_, state);
@@ -182,13 +201,33 @@ RetargetResult retarget_sequence(const RobotModel& model, const RetargetMap& map
   rec.com_margin.assign(T, std::numeric_limits<double>::quiet_NaN());
   rec.balance_active.assign(T, 0);
 
+  // Look-ahead: contact flags of the whole clip, and per frame how much each foot in contact
+  // still supports (ramping to 0 over the lift_lookahead_s before it lifts).
+  const int C = rec.contacts;
+  std::vector<double> support(T * C, 1.0);
+  if (C && options.lift_lookahead_s > 0) {
+    std::vector<char> flags(T * C);
+    for (int t = 0; t < motion.frames; ++t)
+      r.detect_contacts(&motion.at(t, 0), t ? &motion.at(t - 1, 0) : nullptr, &flags[size_t(t) * C]);
+    const double window = options.lift_lookahead_s * options.fps;
+    for (int c = 0; c < C; ++c) {
+      int lift = motion.frames;  // first frame without contact at or after t (scanning backwards)
+      for (int t = motion.frames - 1; t >= 0; --t) {
+        if (!flags[size_t(t) * C + c]) lift = t;
+        const double ahead = double(lift - t);  // frames of contact left, this one included
+        support[size_t(t) * C + c] = lift == motion.frames ? 1.0 : std::clamp((ahead - 1) / window, 0.0, 1.0);
+      }
+    }
+  }
+
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   const bool have_twists = !motion.twist_names.empty();
   for (int t = 0; t < motion.frames; ++t) {
     const auto t0 = clock::now();
     const double c0 = thread_cpu_us();
-    const IkReport rep = r.step(&motion.at(t, 0), have_twists ? &motion.twists[size_t(t) * motion.twist_names.size()] : nullptr, state);
+    const IkReport rep = r.step(&motion.at(t, 0), have_twists ? &motion.twists[size_t(t) * motion.twist_names.size()] : nullptr,
+                                state, C ? &support[size_t(t) * C] : nullptr);
     rec.solve_us[t] = std::chrono::duration<double, std::micro>(clock::now() - t0).count();
     rec.solve_cpu_us[t] = thread_cpu_us() - c0;
     tr.base[t] = state.base;

@@ -7,6 +7,12 @@
 // foot contacts detected from the human feet's height and speed) and runs IkSolver warm-started
 // from `state`; it does not allocate.
 //
+// step() with a `support` array (one value in [0, 1] per map contact, or nullptr = all 1) tells
+// the balance constraint how much each foot in contact still supports: a caller that can look
+// ahead (a buffered runtime, retarget_sequence) lowers it to 0 over the frames before the foot
+// lifts, so the CoM is over the other foot when it does. detect_contacts() is step()'s foot
+// contact rule alone, for such a look-ahead.
+//
 // retarget_sequence() runs a whole HumanMotion (validated, resampled to options.fps) and, with
 // options.offline, refines it with the whole-sequence solve (infer/ik/offline_solver.h).
 #pragma once
@@ -29,6 +35,7 @@ struct RetargetOptions {
   double offline_velocity_weight = 0.01;   // per (rad/frame)^2
   double offline_acceleration_weight = 0.003;  // per (rad/frame^2)^2
   bool balance_override = false, balance = false;  // override the map's balance setting
+  double lift_lookahead_s = 0;  // weight shifted off a foot over this long before it lifts (0: off; HDM05: costs tracking, see retargeter.h)
 };
 
 class Retargeter {
@@ -40,6 +47,10 @@ class Retargeter {
   // The rest pose placed under the calibration frame's root target: a good first warm start.
   IkState initial_state() const;
   IkReport step(const Eigen::Vector3d* keypoints, const double* twists, IkState& state);
+  IkReport step(const Eigen::Vector3d* keypoints, const double* twists, IkState& state, const double* support);
+  // Foot contact flags (one per map contact) as step() decides them, from this frame's keypoints
+  // and the previous frame's (nullptr on the first frame). Needs calibrate() first.
+  void detect_contacts(const Eigen::Vector3d* keypoints, const Eigen::Vector3d* previous, char* in_contact) const;
 
   const IkTasks& tasks() const { return tasks_; }
   const Eigen::Vector3d& root_target() const { return root_target_; }
@@ -54,6 +65,7 @@ class Retargeter {
   IkSolver solver_;
   IkTasks tasks_;
   Eigen::VectorXd rest_q_;
+  Eigen::Vector3d foot_centre(const Eigen::Vector3d* keypoints, size_t contact, double& lowest) const;
   std::vector<Eigen::Vector3d> pos_targets_, dir_targets_, prev_foot_;
   std::vector<double> foot_ref_z_;
   Eigen::Vector3d root_target_ = Eigen::Vector3d::Zero();

@@ -7,6 +7,7 @@
 
 #include "infer/ik/box_qp.h"
 #include "infer/ik/ik_solver.h"
+#include "infer/ik/inequality_qp.h"
 #include "infer/ik/support_polygon.h"
 #include "infer/kinematics/center_of_mass.h"
 #include "infer/kinematics/forward_kinematics.h"
@@ -107,6 +108,90 @@ TEST(BoxQp, MatchesProjectedGradientOnRandomProblems) {
     EXPECT_LT((x - want).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial;
     EXPECT_TRUE(((x - lo).array() >= -1e-15).all() && ((hi - x).array() >= -1e-15).all());
   }
+}
+
+TEST(InequalityQp, BoxOnlyMatchesProjectedGradient) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int dim = 3 + trial % 8;
+    Eigen::MatrixXd A(dim + 2, dim);
+    for (int i = 0; i < A.size(); ++i) A.data()[i] = n(rng);
+    const Eigen::MatrixXd H = A.transpose() * A + 0.1 * Eigen::MatrixXd::Identity(dim, dim);
+    Eigen::VectorXd g(dim), lo(dim), hi(dim), x(dim);
+    for (int i = 0; i < dim; ++i) g[i] = 3 * n(rng), lo[i] = -std::abs(n(rng)) * 0.5, hi[i] = std::abs(n(rng)) * 0.5;
+    if (trial % 3 == 0) lo[0] = hi[0] = 0.2;
+    InequalityQp qp(dim, 4);
+    ASSERT_GE(qp.solve(H, g, lo, hi, x), 0);
+    EXPECT_LT((x - reference_box_qp(H, g, lo, hi)).cwiseAbs().maxCoeff(), 1e-6) << "trial " << trial;
+  }
+}
+
+// General rows: the answer must satisfy the KKT conditions (feasible; multipliers >= 0 and zero
+// on slack rows; the gradient balanced by the row multipliers, and by box multipliers of the
+// right sign at the bounds), which characterise the unique optimum of a strictly convex QP.
+TEST(InequalityQp, GeneralRowsSatisfyKkt) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0, 1);
+  int solved = 0, infeasible = 0, binding = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int dim = 3 + trial % 33, m = 1 + trial % 8;
+    Eigen::MatrixXd A(dim + 2, dim), C(8, dim);
+    for (int i = 0; i < A.size(); ++i) A.data()[i] = n(rng);
+    for (int i = 0; i < C.size(); ++i) C.data()[i] = n(rng);
+    Eigen::MatrixXd H = A.transpose() * A + 0.1 * Eigen::MatrixXd::Identity(dim, dim);
+    if (trial % 5 == 0) H.topLeftCorner(2, 2) += 1e6 * Eigen::MatrixXd::Identity(2, 2);  // contact-like weights
+    Eigen::VectorXd g(dim), lo(dim), hi(dim), x(dim), d(8);
+    for (int i = 0; i < dim; ++i) g[i] = 3 * n(rng), lo[i] = -std::abs(n(rng)) * 0.5, hi[i] = std::abs(n(rng)) * 0.5;
+    for (int k = 0; k < 8; ++k) d[k] = 0.3 * n(rng);  // often violated at x = 0
+    InequalityQp qp(dim, 8);
+    const int r = qp.solve(H, g, lo, hi, C, d, m, x);
+    if (r == InequalityQp::kInfeasible) {
+      ++infeasible;
+      continue;
+    }
+    ASSERT_GE(r, 0);
+    ++solved;
+    Eigen::VectorXd grad = H * x - g;
+    for (int k = 0; k < m; ++k) {
+      const double lam = qp.row_multiplier(k), s = d[k] - C.row(k).dot(x);
+      EXPECT_GE(s, -1e-8) << "trial " << trial << " row " << k;
+      EXPECT_GE(lam, 0.0);
+      if (lam > 1e-9) {
+        EXPECT_LT(std::abs(s), 1e-8);
+        ++binding;
+      }
+      grad += lam * C.row(k).transpose();
+    }
+    for (int i = 0; i < dim; ++i) {
+      ASSERT_GE(x[i], lo[i] - 1e-12);
+      ASSERT_LE(x[i], hi[i] + 1e-12);
+      const bool at_lo = x[i] - lo[i] < 1e-9, at_hi = hi[i] - x[i] < 1e-9;
+      const double tol = 1e-6 * (1 + std::abs(g[i]) + H.row(i).cwiseAbs().maxCoeff() * 1e-6);
+      if (at_lo && at_hi) continue;
+      if (at_lo) EXPECT_GE(grad[i], -tol) << "trial " << trial;
+      else if (at_hi) EXPECT_LE(grad[i], tol) << "trial " << trial;
+      else EXPECT_NEAR(grad[i], 0.0, tol) << "trial " << trial << " var " << i;
+    }
+  }
+  EXPECT_GT(solved, 200);
+  EXPECT_GT(binding, 100);  // the rows mattered
+  EXPECT_GT(infeasible, 0);
+}
+
+TEST(InequalityQp, DetectsInfeasibleRows) {
+  const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(2, 2);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(2), lo = Eigen::VectorXd::Constant(2, -1), hi = -lo, x(2), d(2);
+  Eigen::MatrixXd C(2, 2);
+  C << 1, 1, -1, 0;  // x0 + x1 <= -3 cannot hold in the box
+  d << -3, 5;
+  InequalityQp qp(2, 2);
+  EXPECT_EQ(qp.solve(H, g, lo, hi, C, d, 2, x), InequalityQp::kInfeasible);
+  d[0] = -1.5;  // now it can: x0 = x1 = -0.75
+  ASSERT_GE(qp.solve(H, g, lo, hi, C, d, 2, x), 0);
+  EXPECT_NEAR(x[0], -0.75, 1e-12);
+  EXPECT_NEAR(x[1], -0.75, 1e-12);
+  EXPECT_NEAR(qp.row_multiplier(0), 0.75, 1e-12);
 }
 
 TEST(SupportPolygon, HullMarginAndPull) {
@@ -269,9 +354,17 @@ TEST(IkSolver, BalanceKeepsComOverTheFeet) {
   EXPECT_GE(r.com_margin, 0.0);
   RobotData d(m);
   forward_kinematics(m, d, st.base, st.q);
+  // One frame under a 15 cm lean leaves a few mm of second-order foot error (the Gauss-Newton
+  // steps are linear in the joints; no merit test undoes them); the next frame repairs it.
   for (const ContactTask& c : t.contacts)
     for (size_t k = 0; k < c.sole_points.size(); ++k)
-      EXPECT_LT((d.link_pose[c.link].act(c.sole_points[k]) - c.anchors[k]).norm(), 5e-3) << "foot slid";
+      EXPECT_LT((d.link_pose[c.link].act(c.sole_points[k]) - c.anchors[k]).norm(), 1e-2) << "foot slid";
+  const IkReport r2 = ik.solve(t, st);
+  EXPECT_GE(r2.com_margin, 0.0);
+  forward_kinematics(m, d, st.base, st.q);
+  for (const ContactTask& c : t.contacts)
+    for (size_t k = 0; k < c.sole_points.size(); ++k)
+      EXPECT_LT((d.link_pose[c.link].act(c.sole_points[k]) - c.anchors[k]).norm(), 2e-3) << "foot slid (second frame)";
 }
 
 TEST(IkSolver, SolveDoesNotAllocate) {
