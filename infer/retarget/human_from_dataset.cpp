@@ -28,6 +28,44 @@ std::string canonical_from_landmark(const std::string& lm) {
   return "";
 }
 
+CanonicalLayout canonical_layout(const data::KeypointSet& set, const std::vector<std::string>& keypoint_names) {
+  CanonicalLayout out;
+  bool has_chest = false;
+  for (size_t k = 0; k < keypoint_names.size(); ++k) {
+    const int i = set.find(keypoint_names[k]);
+    const std::string c = i >= 0 ? canonical_from_landmark(set.keypoints[i].landmark) : std::string();
+    if (c.empty()) continue;
+    if (std::find(out.names.begin(), out.names.end(), c) != out.names.end()) continue;
+    out.names.push_back(c);
+    out.column.push_back(int(k));
+    has_chest |= c == "chest";
+  }
+  out.column2 = out.column;
+  auto find = [&](const char* n) {
+    for (size_t i = 0; i < out.names.size(); ++i)
+      if (out.names[i] == n) return int(i);
+    return -1;
+  };
+  auto add_between = [&](const char* name, const char* a, const char* b) {
+    const int i = find(a), j = find(b);
+    if (find(name) >= 0 || i < 0 || j < 0) return;
+    out.names.push_back(name);
+    out.column.push_back(out.column[size_t(i)]);
+    out.column2.push_back(out.column[size_t(j)]);
+  };
+  add_between("pelvis", "l_hip", "r_hip");
+  if (find("chest") < 0 && find("neck") < 0) add_between("neck", "l_shoulder", "r_shoulder");
+  if (!has_chest)
+    for (size_t i = 0; i < out.names.size(); ++i)
+      if (out.names[i] == "neck") {
+        out.names.push_back("chest");
+        out.column.push_back(out.column[i]);
+        out.column2.push_back(out.column2[i]);
+        break;
+      }
+  return out;
+}
+
 HumanMotion human_motion_from_dataset(const std::string& path, const std::string& name) {
   if (name.empty()) throw std::invalid_argument(path + ": a dataset input needs --sequence NAME");
   const data::DatasetAttrs attrs = data::read_dataset_attrs(path);
@@ -43,38 +81,22 @@ HumanMotion human_motion_from_dataset(const std::string& path, const std::string
   h.source = path + ":" + name;
   h.fps = s.fps;
   h.frames = s.frames;
-  std::vector<int> column;
-  bool has_chest = false;
-  for (int k = 0; k < s.K(); ++k) {
-    const int i = set.find(s.keypoint_names[k]);
-    const std::string c = i >= 0 ? canonical_from_landmark(set.keypoints[i].landmark) : std::string();
-    if (c.empty()) continue;
-    bool dup = false;
-    for (const auto& n : h.names) dup |= n == c;
-    if (dup) continue;
-    h.names.push_back(c);
-    column.push_back(k);
-    has_chest |= c == "chest";
-  }
-  if (!has_chest)
-    for (size_t i = 0; i < h.names.size(); ++i)
-      if (h.names[i] == "neck") h.names.push_back("chest"), column.push_back(column[i]);
+  const CanonicalLayout layout = canonical_layout(set, s.keypoint_names);
+  h.names = layout.names;
   const std::string up = s.meta.up_axis;
-  auto z_up = [&](double x, double y, double z) -> Eigen::Vector3d {
-    if (up == "y") return {z, x, y};
-    if (up == "x") return {y, z, x};
-    return {x, y, z};
-  };
   if (s.keypoints3d.size() != size_t(s.frames) * s.K() * 3)
     throw std::invalid_argument(h.source + ": keypoints3d does not hold frames x keypoints x 3 values");
-  for (int t = 0; t < s.frames; ++t)
-    for (int k : column) {
+  std::vector<Eigen::Vector3d> frame(size_t(s.K()));
+  for (int t = 0; t < s.frames; ++t) {
+    for (int k = 0; k < s.K(); ++k) {
       const float* p = &s.keypoints3d[(size_t(t) * s.K() + k) * 3];
-      h.positions.push_back(z_up(p[0], p[1], p[2]));
+      frame[size_t(k)] = to_z_up(p[0], p[1], p[2], up);
     }
-  // The dataset's twist labels (swing-twist of each segment relative to its parent) are not
-  // imported: the maps' "twist" rotates a keypoint-defined reference (e.g. the thumb direction),
-  // a different convention, and applying both would count the roll twice.
+    for (size_t i = 0; i < layout.names.size(); ++i) h.positions.push_back(layout.point(frame.data(), i));
+  }
+  // The dataset's twist labels are not imported: its keypoint sets carry thumbs and toes, which
+  // show the roll directly (the labels' convention is the one HumanMotion::twists uses, see
+  // infer/retarget/limb_twist.h, so they could be).
   return h;
 }
 

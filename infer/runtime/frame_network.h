@@ -1,0 +1,34 @@
+// infer/runtime/frame_network.h — a trained network run one frame at a time, in the mode that
+// matches how it was trained (nn/streaming.h):
+//   window mode (default): nn::WindowedModel over the model's training window, each frame's
+//     output the forward of the last `window` frames from a zero state — exactly what the
+//     recipes in configs/ train (STONES: 2 frames, lift_gru: 9);
+//   carry mode: nn::StreamingModel, recurrent state carried from frame to frame (for models
+//     trained on long sequences; with a window-trained model the state would drift from what
+//     it saw in training).
+// A window of 1 is the plain forward in both modes. No allocation after construction.
+#pragma once
+
+#include <memory>
+
+#include "nn/network.h"
+#include "nn/streaming.h"
+
+namespace stickbot::infer {
+
+class FrameNetwork {
+ public:
+  FrameNetwork(nn::Network<float>& net, int window, bool carry_state);
+  // features: in_features values; returns the output for this frame (out_features values,
+  // valid until the next step).
+  const float* step(const float* features);
+  void reset();
+  int inputs() const { return int(x_.rows()); }
+
+ private:
+  std::unique_ptr<nn::WindowedModel<float>> window_;
+  std::unique_ptr<nn::StreamingModel<float>> stream_;
+  nn::Mat<float> x_;
+};
+
+}  // namespace stickbot::infer
