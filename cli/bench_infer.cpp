@@ -11,7 +11,8 @@
 //   <robot>_2d_lift_rot_ik_<H>hz  the same, frames released at H Hz (default 120) for --seconds;
 //                                 latency from a frame's release to its command (queueing and
 //                                 wake-up included), frames dropped when a newer one was already
-//                                 waiting (as the UDP input does), frames_per_s = commands / s
+//                                 waiting (as the UDP input does), frames_per_s = commands / s;
+//                                 --spin waits for each frame on a spinning core instead of asleep
 // what: latency_us_p50, latency_us_p99, frames_per_s. The motion is a synthetic stick24 person
 // swinging its arms and squatting; 2D frames are its pixels in an upright camera 3 m away, and
 // the lifting model's output statistics put its lifted poses around that person, 2 cm apart
@@ -21,6 +22,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli/bench_json.h"
@@ -45,7 +47,7 @@ struct BenchInferOptions {
   std::string robot = "g1", map, lift = "martinez", rot = "stones";
   double seconds = 3, hz = 120;
   int threads = 1, frames = 600;
-  bool json = false, auto_map = false;
+  bool json = false, auto_map = false, spin = false;
 };
 
 // stick24 (models/keypoints/stick24.json order), z up, metres, 30 fps motion clock.
@@ -145,20 +147,31 @@ nlohmann::json chain_extra(const Chain& c, const RobotSetup& robot, const BenchI
   return e;
 }
 
-// As fast as frames can go: p50 / p99 of the per-frame span, frames per second.
+double thread_cpu_us() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e6 + double(ts.tv_nsec) * 1e-3;
+}
+
+// As fast as frames can go: p50 / p99 of the per-frame span, frames per second. The thread's CPU
+// time per frame rides along (cpu_us_p50 / p99): on a shared machine it shows what the chain
+// costs without the time other processes held the core.
 void bench_free(const std::string& name, Chain& chain, const std::vector<std::string>& lines, const RobotSetup& robot,
                 const BenchInferOptions& o, bool models, long lp, long rp) {
   for (int i = 0; i < 30; ++i) chain.run(lines[size_t(i) % lines.size()]);  // calibration and warm-up
-  LatencyHistogram h;
+  LatencyHistogram h, cpu;
   const auto t0 = clock_type::now();
   long n = 0;
   double total = 0;
   do {
     const std::string& line = lines[size_t(n) % lines.size()];
     const auto a = clock_type::now();
+    const double c0 = thread_cpu_us();
     chain.run(line);
+    const double c1 = thread_cpu_us();
     const auto b = clock_type::now();
     h.add(std::chrono::duration<double, std::micro>(b - a).count());
+    cpu.add(c1 - c0);
     ++n;
     total = std::chrono::duration<double>(b - t0).count();
   } while (total < o.seconds);
@@ -166,6 +179,8 @@ void bench_free(const std::string& name, Chain& chain, const std::vector<std::st
   nlohmann::json e = extra;
   e["frames"] = n;
   e["latency_us_max"] = h.max();
+  e["cpu_us_p50"] = cpu.percentile(50);
+  e["cpu_us_p99"] = cpu.percentile(99);
   print_bench({"case", name, "latency_us_p50", 1, h.percentile(50), o.threads, e}, o.json);
   print_bench({"case", name, "latency_us_p99", 1, h.percentile(99), o.threads, e}, o.json);
   print_bench({"case", name, "frames_per_s", 1, double(n) / total, o.threads, e}, o.json);
@@ -177,20 +192,27 @@ void bench_paced(const std::string& name, Chain& chain, const std::vector<std::s
   for (int i = 0; i < 30; ++i) chain.run(lines[size_t(i) % lines.size()]);
   const long N = std::max(1L, long(std::lround(o.seconds * o.hz)));
   const double period = 1.0 / o.hz;
-  LatencyHistogram h;
+  LatencyHistogram h, cpu;
   long dropped = 0, out = 0;
   const auto t0 = clock_type::now() + std::chrono::milliseconds(5);
   auto release = [&](long i) { return t0 + std::chrono::duration_cast<clock_type::duration>(std::chrono::duration<double>(i * period)); };
   long i = 0;
   while (i < N) {
-    std::this_thread::sleep_until(release(i));
+    if (o.spin) {
+      while (clock_type::now() < release(i)) {
+      }
+    } else {
+      std::this_thread::sleep_until(release(i));
+    }
     // every frame released by now is waiting: only the newest is processed (latest-only)
     const auto now = clock_type::now();
     long newest = i;
     while (newest + 1 < N && release(newest + 1) <= now) ++newest;
     dropped += newest - i;
     i = newest;
+    const double c0 = thread_cpu_us();
     if (chain.run(lines[size_t(i) % lines.size()])) ++out;
+    cpu.add(thread_cpu_us() - c0);
     h.add(std::chrono::duration<double, std::micro>(clock_type::now() - release(i)).count());
     ++i;
   }
@@ -201,6 +223,9 @@ void bench_paced(const std::string& name, Chain& chain, const std::vector<std::s
   e["frames_dropped"] = dropped;
   e["latency_us_max"] = h.max();
   e["budget_us"] = 1e6 * period;
+  e["wait"] = o.spin ? "spin" : "sleep";
+  e["cpu_us_p50"] = cpu.percentile(50);
+  e["cpu_us_p99"] = cpu.percentile(99);
   print_bench({"case", name, "latency_us_p50", 1, h.percentile(50), o.threads, e}, o.json);
   print_bench({"case", name, "latency_us_p99", 1, h.percentile(99), o.threads, e}, o.json);
   print_bench({"case", name, "frames_per_s", 1, double(out) / total, o.threads, e}, o.json);
@@ -277,6 +302,7 @@ void add_bench_infer(CLI::App& bench) {
   cmd->add_option("--hz", o->hz, "input rate of the paced case and the pipeline's fps (default 120)")->check(CLI::PositiveNumber);
   cmd->add_option("--frames", o->frames, "frames of the synthetic clip (cycled; default 600)")->check(CLI::PositiveNumber);
   cmd->add_option("--threads", o->threads, "compute threads for the models (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--spin", o->spin, "paced case: wait for each frame by spinning instead of sleeping (a dedicated core)");
   cmd->add_flag("--json", o->json, "JSON lines like ../shared/bench peers");
   cmd->callback([o] { run(*o); });
 }
