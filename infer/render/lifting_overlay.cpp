@@ -81,7 +81,7 @@ class LiftingPainter : public FramePainter {
     camera_view(out, panel_, f, 1.0);
     cv::Mat side = out(side_);
     side_panel(side, f);
-    darken(out, cv::Rect(0, 0, out.cols, s.header()), 0.45);
+    out(cv::Rect(0, 0, out.cols, s.header())).setTo(cv::Scalar(14, 12, 11));  // one band over both panels
     const int base = int(std::lround(s.header() * 0.66));
     const std::string title = o_.title.empty() ? in_.label : o_.title;
     if (!title.empty()) draw_text(out, title, {s.margin() / 2, base}, s.title(), pal_.text, 0, true);
@@ -89,7 +89,7 @@ class LiftingPainter : public FramePainter {
     std::snprintf(right, sizeof right, "frame %d / %d    %.2f s", i, frames_ - 1, time_of(i));
     draw_text(out, right, {out.cols - s.margin() / 2, base}, s.text() * 1.1, pal_.text, 1.0);
     cv::Mat band = out(cv::Rect(0, out.rows - s.footer(), out.cols, s.footer()));
-    darken(out, cv::Rect(0, out.rows - s.footer(), out.cols, s.footer()), 0.45);
+    band.setTo(cv::Scalar(14, 12, 11));
     legend(band);
   }
 

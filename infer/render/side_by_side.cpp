@@ -108,9 +108,13 @@ class SideBySidePainter : public FramePainter {
     Eigen::Vector2d lo(INFINITY, INFINITY), hi = -lo;
     for (const auto& p : all)
       if (p.allFinite()) lo = lo.cwiseMin(p.head<2>()), hi = hi.cwiseMax(p.head<2>());
-    // The floor under the figures is part of the picture.
-    for (double x : {lo.x() - 0.25, hi.x() + 0.25})
-      for (double y : {lo.y() - 0.25, hi.y() + 0.25}) all.emplace_back(x, y, 0.0);
+    // The floor under the figures (their shadows) is part of the picture; the grid around it
+    // is drawn wherever it falls, so it does not push the figures into a corner.
+    const size_t n_fig = all.size();
+    for (size_t i = 0; i < n_fig; ++i)
+      if (all[i].allFinite()) all.emplace_back(all[i].x(), all[i].y(), 0.0);
+    for (double x : {lo.x() - 0.1, hi.x() + 0.1})
+      for (double y : {lo.y() - 0.1, hi.y() + 0.1}) all.emplace_back(x, y, 0.0);
     const Sizes s(o.height);
     video_cam_ = frame_points(all, o.view, cv::Rect(0, s.header(), o.width, o.height - s.header() - s.footer()), o.width,
                               o.height, s.margin());
