@@ -4,6 +4,9 @@
 // SIGTERM on a live UDP input (flush, stats, exit 0), bad input -> exit 2, the bench's JSON
 // lines, and the end-to-end run of a held-out HDM05 clip through trained models (../shared).
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -481,4 +484,41 @@ TEST(InferCli, EndToEndHeldOutHdm05ClipThroughTrainedModelsSlow) {
   EXPECT_LT(err2d_upper, 0.95);
   EXPECT_LT(st3d.value("tracking_error_m_mean", 1.0), 0.12);
   EXPECT_LT(st2d.value("tracking_error_m_mean", 1.0), 0.12);
+}
+
+TEST(InferCli, CommandsAsUdpDatagrams) {
+  // --out udp://127.0.0.1:PORT: one datagram per line (the header, then each command)
+  test::TempDir d;
+  const std::string ds = generated(d);
+  const data::Sequence s = data::read_sequence(ds, data::list_sequences(ds).at(0));
+  std::vector<std::string> l = lines_of(stream_of(s, 3));
+  l.resize(std::min<size_t>(l.size(), 40));
+  std::string text;
+  for (const std::string& x : l) text += x + "\n";
+  std::ofstream(d.file("s.jsonl")) << text;
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;  // any free port
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  socklen_t len = sizeof addr;
+  ASSERT_EQ(::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+  const int port = ntohs(addr.sin_port);
+  const test::CliRun r = test::run_stickbot("infer --input " + d.file("s.jsonl") + " --keypoints " + s.keypoint_set +
+                                            " --up y --robot g1 --out udp://127.0.0.1:" + std::to_string(port) + " -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  std::vector<std::string> got;
+  std::vector<char> buf(65536);
+  for (;;) {
+    const ssize_t n = ::recv(fd, buf.data(), buf.size(), MSG_DONTWAIT);
+    if (n <= 0) break;
+    got.emplace_back(buf.data(), size_t(n));
+  }
+  ::close(fd);
+  ASSERT_EQ(got.size(), l.size() + 1);
+  EXPECT_EQ(json::parse(got[0])["stickbot"], "infer");
+  for (size_t i = 1; i < got.size(); ++i) EXPECT_EQ(json::parse(got[i])["q"].size(), 29u);
 }
