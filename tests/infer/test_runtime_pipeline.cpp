@@ -8,6 +8,7 @@
 #include "infer/retarget/human_from_dataset.h"
 #include "infer/retarget/retargeter.h"
 #include "infer/robot/robot_library.h"
+#include "infer/runtime/frame_network.h"
 #include "infer/runtime/pipeline.h"
 #include "tests/common/alloc_counter.h"
 #include "tests/common/temp_dir.h"
@@ -227,16 +228,17 @@ TEST(Pipeline, LookAheadMatchesTheRetargetersFootLiftSupportAndDrains) {
 
 TEST(Pipeline, ProcessDoesNotAllocate) {
   stickbot::test::TempDir dir;
-  for (int variant = 0; variant < 4; ++variant) {
+  for (int variant = 0; variant < 5; ++variant) {
     PipelineOptions o;
     o.filter.kind = variant == 1 ? FilterKind::OneEuro : FilterKind::Kalman;
     if (variant == 3) o.lookahead_s = 0.2;
+    o.carry_state = variant == 4;  // the recurrent state carried from frame to frame
     o.safety.max_acceleration = 100;
-    if (variant == 2)  // with a (tiny, random) STONES-shaped rotation model
+    if (variant == 2 || variant == 4)  // with a (tiny, random) STONES-shaped rotation model
       o.rot_model = stickbot::test::write_model(
           dir, "rot.h5", "rot", "stick24", 2,
           R"({"type": "sequential", "layers": [{"type": "rnn", "in": 72, "hidden": 8, "nonlinearity": "softplus", "bias": "single", "return": "last"}, {"type": "linear", "out": 8}]})",
-          72, 8);
+          72, 8, uint64_t(variant));
     Pipeline p(g1().model, g1().map, o);
     for (int t = 0; t < 5; ++t) p.process(stick24_frame(t));
     InputFrame f = stick24_frame(5);
@@ -273,4 +275,36 @@ TEST(Pipeline, BadOptionsAreClearErrors) {
   o = PipelineOptions();
   o.keypoints = "coco17";  // no pelvis / chest of its own: derived from the hips and shoulders
   EXPECT_NO_THROW(Pipeline(g1().model, g1().map, o));
+}
+
+TEST(FrameNetwork, WindowModeRerunsTheTrainingWindowCarryModeKeepsTheWholeHistory) {
+  const nlohmann::json arch = nlohmann::json::parse(
+      R"({"type": "sequential", "layers": [{"type": "rnn", "in": 4, "hidden": 6, "nonlinearity": "tanh", "return": "last"}, {"type": "linear", "out": 3}]})");
+  stickbot::nn::Network<float> a(arch, 7), b(arch, 7), ref(arch, 7);
+  FrameNetwork window(a, 2, false), carry(b, 1, true);
+  stickbot::nn::Mat<float> X(4, 8);
+  for (int i = 0; i < X.size(); ++i) X.data()[i] = float(std::sin(0.7 * i + 0.3));
+  double window_vs_history = 0;
+  for (int t = 0; t < 8; ++t) {
+    const float* w = window.step(X.col(t).data());
+    const Eigen::VectorXf yw = Eigen::Map<const Eigen::VectorXf>(w, 3);
+    const float* c = carry.step(X.col(t).data());
+    const Eigen::VectorXf yc = Eigen::Map<const Eigen::VectorXf>(c, 3);
+    stickbot::nn::Mat<float> last2(4, 2);  // the training window; the first frame repeated at t = 0
+    last2.col(0) = X.col(t > 0 ? t - 1 : 0);
+    last2.col(1) = X.col(t);
+    const Eigen::VectorXf rw = ref.forward(last2, stickbot::nn::Mode::Eval, 2).col(0);
+    EXPECT_LE((yw - rw).cwiseAbs().maxCoeff(), 1e-5) << t;
+    const stickbot::nn::Mat<float> history = X.leftCols(t + 1);
+    const Eigen::VectorXf rc = ref.forward(history, stickbot::nn::Mode::Eval, t + 1).col(0);
+    EXPECT_LE((yc - rc).cwiseAbs().maxCoeff(), 1e-5) << t;
+    if (t >= 2) window_vs_history = std::max(window_vs_history, double((yw - yc).cwiseAbs().maxCoeff()));
+  }
+  EXPECT_GT(window_vs_history, 1e-4) << "the two modes must differ once the history is longer than the window";
+  window.reset();
+  const Eigen::VectorXf again = Eigen::Map<const Eigen::VectorXf>(window.step(X.col(5).data()), 3);
+  stickbot::nn::Mat<float> twice(4, 2);
+  twice.col(0) = X.col(5);
+  twice.col(1) = X.col(5);
+  EXPECT_LE((again - Eigen::VectorXf(ref.forward(twice, stickbot::nn::Mode::Eval, 2).col(0))).cwiseAbs().maxCoeff(), 1e-5);
 }
