@@ -19,5 +19,7 @@ void add_retarget_command(CLI::App& app);
 void add_data_generate_command(CLI::App& app);  // after add_data_command
 void add_train_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
+void add_infer_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 }  // namespace stickbot::cli

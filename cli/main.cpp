@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   stickbot::cli::add_data_generate_command(app);
   stickbot::cli::add_train_command(app);
   stickbot::cli::add_eval_command(app);
+  stickbot::cli::add_infer_command(app);
+  stickbot::cli::add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
