@@ -49,8 +49,6 @@ constexpr double kParallelGemmWork = 1 << 18;
 template <class T>
 void blas(CBLAS_TRANSPOSE ta, CBLAS_TRANSPOSE tb, int m, int n, int k, T alpha, const T* A, int lda, const T* B,
           int ldb, T beta, T* C, int ldc) {
-  static const bool single = (openblas_set_num_threads(1), true);  // we own the threading
-  (void)single;
   const int nt = omp_get_max_threads();
   if (nt <= 1 || omp_in_parallel() || double(m) * n * k < kParallelGemmWork) {
     blas1(ta, tb, m, n, k, alpha, A, lda, B, ldb, beta, C, ldc);
@@ -179,11 +177,14 @@ int default_threads() {
 void set_threads(int n) {
   if (n <= 0) n = default_threads();
   g_threads = n;
+#ifdef STICKBOT_HAVE_BLAS
+  // nn splits GEMMs over its own OpenMP threads (see blas()), inside which OpenBLAS runs on one.
+  // OpenBLAS built with OpenMP implements openblas_set_num_threads with omp_set_num_threads, so
+  // it must come first: called after, it would leave every parallel region on one thread.
+  openblas_set_num_threads(1);
+#endif
   omp_set_num_threads(n);
   Eigen::setNbThreads(n);
-#ifdef STICKBOT_HAVE_BLAS
-  openblas_set_num_threads(1);  // nn splits GEMMs over its own OpenMP threads (see blas())
-#endif
 }
 
 int threads() { return g_threads > 0 ? g_threads : default_threads(); }

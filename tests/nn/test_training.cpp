@@ -2,6 +2,7 @@
 // schedules, clipping and max-norm, early stopping, determinism across runs and thread counts,
 // and no heap allocation in forward/backward/step after the first batch.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include "nn/gemm.h"
 #include "nn/init.h"
 #include "nn/network.h"
+#include "nn/parallel.h"
 #include "nn/regularize.h"
 #include "nn/schedule.h"
 #include "nn/trainer.h"
@@ -161,18 +163,25 @@ TEST(EarlyStopping, PatienceAndNaN) {
 
 namespace {
 // A few training steps of a small Martinez net; returns the final parameters.
-nn::Vec<float> train_run(int threads, uint64_t seed) {
+nn::Vec<float> train_run(int threads, uint64_t seed, const std::string& optim = "adam", int steps = 5,
+                         nn::Vec<float>* first_grads = nullptr) {
   const int saved = nn::threads();
   nn::set_threads(threads);
   nn::MartinezSpec s;
   s.in = 34; s.out = 51; s.width = 256; s.blocks = 2; s.dropout = 0.5;
   nn::Network<float> net(nn::martinez_architecture(s), seed);
   nn::TrainConfig cfg;
+  cfg.optim.kind = optim;
+  cfg.optim.momentum = optim == "sgd" ? 0.9 : 0.0;
+  cfg.optim.lr = optim == "sgd" ? 0.01 : 1e-3;
   cfg.max_norm = 1.0;
   cfg.clip_grad_norm = 5.0;
   nn::Trainer<float> tr(net, std::make_unique<nn::MSELoss<float>>(), cfg);
   const nn::Mat<float> x = test::random_mat(34, 256, 1).cast<float>(), y = test::random_mat(51, 256, 2).cast<float>();
-  for (int i = 0; i < 5; ++i) tr.step(x, y);
+  for (int i = 0; i < steps; ++i) {
+    tr.step(x, y);
+    if (i == 0 && first_grads) *first_grads = Eigen::Map<nn::Vec<float>>(net.grads(), net.flat_size());
+  }
   nn::set_threads(saved);
   return Eigen::Map<nn::Vec<float>>(net.params(), net.flat_size());
 }
@@ -184,9 +193,32 @@ TEST(Determinism, SameSeedSameThreadsIsBitIdentical) {
   EXPECT_NE(train_run(2, 7), train_run(2, 8));
 }
 
+// The thread count set is the one every later parallel region uses, also after GEMMs have run
+// (OpenBLAS's openblas_set_num_threads is omp_set_num_threads underneath; calling it at the
+// wrong moment once left every layer-GEMM network on one thread).
+TEST(Threads, StayWhatWasSetAfterGemms) {
+  const int saved = nn::threads();
+  nn::set_threads(2);
+  const nn::Mat<float> a = nn::Mat<float>::Random(256, 256), b = nn::Mat<float>::Random(256, 256);
+  nn::Mat<float> c(256, 256);
+  for (int i = 0; i < 2; ++i) nn::gemm_nn<float>(c, a, b);
+  EXPECT_EQ(omp_get_max_threads(), 2);
+  EXPECT_EQ(nn::threads(), 2);
+  int seen[2] = {0, 0};
+  nn::parallel_columns(4096, 64, [&](nn::Index, nn::Index) { seen[omp_get_thread_num() & 1] = 1; });
+  EXPECT_EQ(seen[0] + seen[1], 2) << "parallel_columns ran on one thread after set_threads(2)";
+  nn::set_threads(saved);
+}
+
+// 1 and 2 threads: the same gradients and, with SGD, the same trajectory to 1e-5 (sums are
+// grouped per thread, so the last bits differ). Adam is left out on purpose: a Linear followed by
+// BatchNorm has an analytically zero bias gradient, and Adam turns its +-1e-9 rounding noise into
+// full +-lr steps whose sign depends on the grouping (PyTorch behaves the same).
 TEST(Determinism, OneAndTwoThreadsAgree) {
-  const nn::Vec<float> a = train_run(1, 7), b = train_run(2, 7);
-  EXPECT_LE((a - b).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff(), 1e-5);
+  nn::Vec<float> g1, g2;
+  const nn::Vec<float> a = train_run(1, 7, "sgd", 5, &g1), b = train_run(2, 7, "sgd", 5, &g2);
+  EXPECT_LE((g1 - g2).cwiseAbs().maxCoeff() / g1.cwiseAbs().maxCoeff(), 1e-5) << "first-step gradients";
+  EXPECT_LE((a - b).cwiseAbs().maxCoeff() / a.cwiseAbs().maxCoeff(), 1e-5) << "parameters after 5 SGD steps";
 }
 
 TEST(NoAllocation, ForwardBackwardStepAfterFirstBatch) {
