@@ -12,6 +12,7 @@
 
 #include "cli/bench_json.h"
 #include "cli/commands.h"
+#include "cli/shared_dir.h"
 #include "data/amc.h"
 #include "data/asf.h"
 #include "data/build.h"
@@ -33,16 +34,6 @@ struct BenchDataOptions {
   int threads = 0;
 };
 
-std::string find_shared(const std::string& given) {
-  if (!given.empty()) return given;
-  if (const char* e = std::getenv("STICKBOT_SHARED")) return e;
-  for (fs::path d = fs::current_path(); !d.empty(); d = d.parent_path()) {
-    if (fs::is_directory(d / "shared" / "data")) return (d / "shared").string();
-    if (fs::is_directory(d / ".." / "shared" / "data")) return fs::canonical(d / ".." / "shared").string();
-    if (d == d.root_path()) break;
-  }
-  return "";
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

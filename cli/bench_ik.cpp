@@ -14,6 +14,7 @@
 
 #include "cli/bench_json.h"
 #include "cli/commands.h"
+#include "cli/shared_dir.h"
 #include "infer/ik/ik_solver.h"
 #include "infer/kinematics/forward_kinematics.h"
 #include "data/amc.h"
@@ -170,17 +171,6 @@ void bench_wholebody(const BenchIkOptions& o) {
   }
 }
 
-std::string find_shared(const std::string& given) {
-  namespace fs = std::filesystem;
-  if (!given.empty()) return given;
-  if (const char* e = std::getenv("STICKBOT_SHARED")) return e;
-  for (fs::path d = fs::current_path(); !d.empty(); d = d.parent_path()) {
-    if (fs::is_directory(d / "shared" / "data")) return (d / "shared").string();
-    if (fs::is_directory(d / ".." / "shared" / "data")) return fs::canonical(d / ".." / "shared").string();
-    if (d == d.root_path()) break;
-  }
-  return "";
-}
 
 // The realistic case: Retargeter::step with the G1 map on HDM05 clips at 30 fps, one thread.
 // Each pass recalibrates (the solver restarts from the rest pose); CPU time per frame.

@@ -94,21 +94,6 @@ std::string pick_sequence(const std::string& dataset, const std::string& subject
   return first;
 }
 
-// z-score statistics stored in a stickbot model file (train/evaluate.cpp reads them alike).
-train::Normaliser normaliser_from(const nn::LoadedModelInfo& info, const std::string& path) {
-  train::Normaliser n;
-  auto vec = [&](const char* k) -> nn::Vec<float> {
-    auto it = info.arrays.find(k);
-    return it == info.arrays.end() ? nn::Vec<float>() : nn::Vec<float>(it->second.col(0).cast<float>());
-  };
-  n.in_mean = vec("input_mean");
-  n.in_std = vec("input_std");
-  n.in_keep = vec("input_keep");
-  n.out_mean = vec("output_mean");
-  n.out_std = vec("output_std");
-  if (n.in_mean.size() == 0) throw std::invalid_argument(path + ": no input statistics (not a stickbot training run?)");
-  return n;
-}
 
 // A trained model's predictions for every frame of one held-out sequence (2D tasks: one
 // camera's stream), in the targets' units: out x frames, NaN columns for frames the sample set
@@ -125,7 +110,7 @@ ClipPrediction predict_clip(const std::string& model_path, const std::string& da
   auto net = nn::load_model<float>(model_path, &info);
   const train::RunConfig cfg = train::parse_run_config(info.metadata.at("config"), model_path + " (stored config)");
   const train::SampleSet s = train::load_samples({dataset}, {subject}, cfg);
-  const train::Normaliser norm = normaliser_from(info, model_path);
+  const train::Normaliser norm = train::Normaliser::from_model(info, model_path);
   std::vector<int64_t> idx;
   std::vector<int> at;
   for (const int64_t g : s.samples) {

@@ -23,20 +23,6 @@ constexpr double kDeg = 180.0 / M_PI;
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-Normaliser normaliser_from(const nn::LoadedModelInfo& info) {
-  Normaliser n;
-  auto vec = [&](const char* k) -> nn::Vec<float> {
-    auto it = info.arrays.find(k);
-    return it == info.arrays.end() ? nn::Vec<float>() : nn::Vec<float>(it->second.col(0).cast<float>());
-  };
-  n.in_mean = vec("input_mean");
-  n.in_std = vec("input_std");
-  n.in_keep = vec("input_keep");
-  n.out_mean = vec("output_mean");
-  n.out_std = vec("output_std");
-  if (n.in_mean.size() == 0) throw std::invalid_argument("model file has no input statistics (not a stickbot training run?)");
-  return n;
-}
 
 // Column subsets of a matrix.
 nn::Mat<float> cols(const nn::Mat<float>& m, const std::vector<nn::Index>& c) {
@@ -97,7 +83,7 @@ json evaluate(const EvalOptions& o) {
   if (s.set.name != meta.value("keypoint_set", s.set.name))
     throw std::invalid_argument("the data's keypoint set '" + s.set.name + "' differs from the model's '" +
                                 meta.value("keypoint_set", std::string()) + "'");
-  const Normaliser norm = normaliser_from(info);
+  const Normaliser norm = Normaliser::from_model(info, o.model);
   if (norm.in_mean.size() != s.features_per_frame())
     throw std::invalid_argument("the model expects " + std::to_string(norm.in_mean.size()) +
                                 " features per frame, the data gives " + std::to_string(s.features_per_frame()));

@@ -25,15 +25,7 @@ ModelRuntime ModelRuntime::load(const std::string& path) {
   m.set_ = data::load_keypoint_set(meta.at("keypoint_set").get<std::string>());
   m.root_ = meta.value("root", m.set_.origin);
   m.dim_ = m.keypoints() * (cfg.task == Task::Rot ? 3 : 2);
-  auto vec = [&](const char* k) {
-    auto it = info.arrays.find(k);
-    return it == info.arrays.end() ? nn::Vec<float>() : nn::Vec<float>(it->second.col(0).cast<float>());
-  };
-  m.norm_.in_mean = vec("input_mean");
-  m.norm_.in_std = vec("input_std");
-  m.norm_.in_keep = vec("input_keep");
-  m.norm_.out_mean = vec("output_mean");
-  m.norm_.out_std = vec("output_std");
+  m.norm_ = Normaliser::from_model(info, path);
   if (m.norm_.in_mean.size() != m.features_per_frame())
     throw std::invalid_argument(path + ": input statistics for " + std::to_string(m.norm_.in_mean.size()) +
                                 " features, the model's keypoint set gives " + std::to_string(m.features_per_frame()));

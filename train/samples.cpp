@@ -11,6 +11,7 @@
 #include "data/labels.h"
 #include "data/normalise.h"
 #include "nn/loss.h"
+#include "nn/model_io.h"
 
 namespace stickbot::train {
 
@@ -329,6 +330,21 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
   }
   norm.apply_inputs(x);
   norm.apply_outputs(y);
+}
+
+Normaliser Normaliser::from_model(const nn::LoadedModelInfo& info, const std::string& path) {
+  auto vec = [&](const char* k) {
+    auto it = info.arrays.find(k);
+    return it == info.arrays.end() ? nn::Vec<float>() : nn::Vec<float>(it->second.col(0).cast<float>());
+  };
+  Normaliser n;
+  n.in_mean = vec("input_mean");
+  n.in_std = vec("input_std");
+  n.in_keep = vec("input_keep");
+  n.out_mean = vec("output_mean");
+  n.out_std = vec("output_std");
+  if (n.in_mean.size() == 0) throw std::invalid_argument(path + ": no input statistics (not a stickbot training run?)");
+  return n;
 }
 
 Normaliser Normaliser::fit(const SampleSet& s, bool outputs) {

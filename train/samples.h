@@ -25,6 +25,10 @@
 #include "nn/tensor.h"
 #include "train/config.h"
 
+namespace stickbot::nn {
+struct LoadedModelInfo;
+}
+
 namespace stickbot::train {
 
 struct SeqInfo {
@@ -73,6 +77,9 @@ struct Normaliser {
   nn::Vec<float> in_mean, in_std, out_mean, out_std;  // out_* empty = outputs not normalised
   nn::Vec<float> in_keep;  // 0 for features that never vary in training (zeroed), else 1
   static Normaliser fit(const SampleSet& s, bool outputs);
+  // The statistics a training run stores in its model file (arrays input_mean, input_std,
+  // input_keep, output_mean, output_std; train/run.cpp). Throws naming `path` when absent.
+  static Normaliser from_model(const nn::LoadedModelInfo& info, const std::string& path);
   void apply_inputs(nn::Mat<float>& x) const;
   void apply_outputs(nn::Mat<float>& y) const;
   void invert_outputs(nn::Mat<float>& y) const;
