@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "tests/common/cli_run.h"
 #include "tests/common/temp_dir.h"
@@ -47,6 +49,15 @@ TEST(DemoCli, QuickDemoProducesEveryArtefact) {
     EXPECT_NE(html.find("<svg"), std::string::npos) << task;
     const json m = json::parse(slurp(out + "/" + task + "/report/metrics.json"));
     EXPECT_EQ(m["task"], task);
+    // The keys users' scripts read (issue 5's eval --json contract).
+    const std::vector<const char*> keys =
+        std::string(task) == "rot"
+            ? std::vector<const char*>{"subjects", "frames", "rmse_deg_mean", "r2_mean", "mplae_deg", "mse_ratio_vs_ols",
+                                       "per_limb", "strata", "arm_total_twist_rmse_deg", "baselines"}
+            : std::vector<const char*>{"subjects", "frames", "mpjpe_mm", "pa_mpjpe_mm", "mpjpe_ratio_vs_ols", "per_action",
+                                       "baselines"};
+    for (const char* k : keys) EXPECT_TRUE(m.contains(k)) << task << " metrics.json lacks " << k;
+    EXPECT_GT(m["frames"].get<int>(), 0) << task;
     EXPECT_TRUE(fs::exists(out + "/" + task + "/model.h5"));
   }
   // Held-out subject, both models against the OLS baseline of the same report.
