@@ -42,7 +42,9 @@ int damage(const std::string& good, F&& f, int variants, unsigned seed, bool exp
       ++rejected;
       const std::string m = e.what();
       EXPECT_NE(m.find("bad."), std::string::npos) << m;  // names the file
-      if (expect_position) EXPECT_TRUE(m.find(":") != std::string::npos) << m;
+      if (expect_position) {
+        EXPECT_TRUE(m.find(":") != std::string::npos) << m;
+      }
     }
   }
   return rejected;

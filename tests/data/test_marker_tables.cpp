@@ -57,7 +57,9 @@ TEST(MarkerTables, TrcRoundTripOfRealMarkers) {
   EXPECT_DOUBLE_EQ(a.rate, b.rate);
   for (size_t i = 0; i < a.positions.size(); ++i) {
     ASSERT_EQ(a.positions[i].allFinite(), b.positions[i].allFinite());
-    if (a.positions[i].allFinite()) ASSERT_LT((a.positions[i] - b.positions[i]).norm(), 1e-12);
+    if (a.positions[i].allFinite()) {
+      ASSERT_LT((a.positions[i] - b.positions[i]).norm(), 1e-12);
+    }
   }
 }
 

@@ -55,7 +55,7 @@ void compare(const RobotModel& a, const RobotModel& r, double mass_tol) {
 }  // namespace
 
 TEST(AuthoredRobots, LoadWithoutShared) {
-  for (const std::string& name : {"g1", "g1_23dof", "h1", "nao", "pepper"}) {
+  for (const char* name : {"g1", "g1_23dof", "h1", "nao", "pepper"}) {
     SCOPED_TRACE(name);
     const RobotModel m = load_robot(name, true);
     EXPECT_GT(m.nq(), 18);

@@ -274,9 +274,10 @@ TEST(IkSolver, G1WholeBodyTracksFkTrajectoryWithinVelocityLimits) {
     ik.solve(t, st);
     worst = std::max(worst, max_task_error(m, t, st));
     expect_within_limits(m, st.q);
-    if (f > 0)
+    if (f > 0) {
       for (int i = 0; i < m.nq(); ++i)
         ASSERT_LE(std::abs(st.q[i] - prev[i]), m.joints[i].velocity * s.dt + 1e-9) << m.joints[i].name;
+    }
     prev = st.q;
   }
   EXPECT_LT(worst, 5e-3);  // warm-started, 4 GN steps per frame, exact targets

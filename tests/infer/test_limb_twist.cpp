@@ -135,10 +135,10 @@ TEST(LimbTwistShared, DISABLED_Hdm05LabelsRebuildTheThumbRollOnTheG1) {
     double sum_b = 0, sum_c = 0;
     std::vector<double> roll;  // signed angle a -> b about the link's x (diagnostic)
   };
-  std::vector<Axis> axes = {{"left_wrist_yaw_link", Eigen::Vector3d::UnitZ()},
-                            {"right_wrist_yaw_link", Eigen::Vector3d::UnitZ()},
-                            {"left_elbow_link", Eigen::Vector3d::UnitY()},
-                            {"right_elbow_link", Eigen::Vector3d::UnitY()}};
+  std::vector<Axis> axes = {{"left_wrist_yaw_link", Eigen::Vector3d::UnitZ(), 0, 0, {}},
+                            {"right_wrist_yaw_link", Eigen::Vector3d::UnitZ(), 0, 0, {}},
+                            {"left_elbow_link", Eigen::Vector3d::UnitY(), 0, 0, {}},
+                            {"right_elbow_link", Eigen::Vector3d::UnitY(), 0, 0, {}}};
   RobotData da(m), db(m), dc(m);
   const int T = a.trajectory.frames();
   for (int t = 0; t < T; ++t) {
@@ -164,6 +164,8 @@ TEST(LimbTwistShared, DISABLED_Hdm05LabelsRebuildTheThumbRollOnTheG1) {
                 mean_b * 180 / M_PI, mean_c * 180 / M_PI);
     const bool palm = std::string(x.link).find("wrist") != std::string::npos;
     EXPECT_LT(mean_b, (palm ? 20.0 : 10.0) * M_PI / 180) << x.link;
-    if (palm) EXPECT_LT(mean_b, 0.5 * mean_c) << x.link << ": the labels must recover what the thumbs show";
+    if (palm) {
+      EXPECT_LT(mean_b, 0.5 * mean_c) << x.link << ": the labels must recover what the thumbs show";
+    }
   }
 }

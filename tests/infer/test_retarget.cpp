@@ -291,7 +291,7 @@ TEST(HumanMotionIo, JsonRoundTripAndNullIsNaN) {
 }
 
 TEST(RetargetMap, EveryShippedMapBindsToItsAuthoredRobot) {
-  for (const std::string& name : {"g1_29dof", "h1", "nao", "pepper"}) {
+  for (const char* name : {"g1_29dof", "h1", "nao", "pepper"}) {
     SCOPED_TRACE(name);
     const RobotSpec spec = resolve_robot(name);
     ASSERT_FALSE(spec.map.empty());

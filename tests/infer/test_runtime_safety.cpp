@@ -42,7 +42,9 @@ struct Checker {
       // default joint speed where the URDF gives none
       const double v = jt.velocity > 0 ? velocity_scale * jt.velocity : default_velocity;
       if (have && !(std::abs(s.q[j] - prev.q[j]) <= v * dt + 1e-9)) ++velocity;
-      if (have && commands == 2) EXPECT_NEAR(safety.step_limit(j), v * dt, 1e-12);
+      if (have && commands == 2) {
+        EXPECT_NEAR(safety.step_limit(j), v * dt, 1e-12);
+      }
     }
     if (have) base_speed_max = std::max(base_speed_max, (s.base.p - prev.base.p).norm() / dt);
     prev = s;
@@ -110,7 +112,7 @@ void adversarial_frame(std::mt19937& rng, long i, int K, int dims, InputFrame& f
 
 long run_adversarial(const RobotModel& model, const RetargetMap& map, PipelineOptions o, long frames, uint64_t seed) {
   Pipeline p(model, map, o);
-  Checker check{model, p.safety(), o.safety.velocity_scale, o.safety.default_velocity};
+  Checker check{model, p.safety(), o.safety.velocity_scale, o.safety.default_velocity, false, {}, 0, 0, 0, 0, 0};
   std::mt19937 rng{unsigned(seed)};
   InputFrame f;
   f.resize(p.keypoints());
