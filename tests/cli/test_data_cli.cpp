@@ -23,7 +23,7 @@ using stickbot::test::CliRun;
 using stickbot::test::run_stickbot;
 using stickbot::test::TempDir;
 
-std::string slurp(const std::string& p) { return stickbot::test::read_file(p); }
+using stickbot::test::read_file;
 
 void write(const std::string& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
 
@@ -126,7 +126,7 @@ TEST(DataCli, BuildInfoExportOnGeneratedBvh) {
   EXPECT_TRUE(fs::exists(tmp.file("s2.npz")));
   r = run_stickbot("data export " + ds + " --format csv --out " + tmp.file("all.csv"));
   EXPECT_EQ(r.code, 0) << r.err;
-  const std::string csv = slurp(tmp.file("all.csv"));
+  const std::string csv = read_file(tmp.file("all.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 360);
   r = run_stickbot("data export " + ds + " --format bvh --sequence s1_wave_01 --bvh-units cm --out " + tmp.file("back.bvh"));
   EXPECT_EQ(r.code, 0) << r.err;
@@ -183,7 +183,7 @@ TEST(DataCli, MarkerTableWithKeypointLabelsAndRealCameras) {
   EXPECT_EQ(j["cameras_per_sequence"], 1);
   r = run_stickbot("data export " + tmp.file("k.h5") + " --format csv --out " + tmp.file("k.csv"));
   ASSERT_EQ(r.code, 0) << r.err;
-  std::istringstream csv(slurp(tmp.file("k.csv")));
+  std::istringstream csv(read_file(tmp.file("k.csv")));
   std::string head, row;
   std::getline(csv, head);
   for (int i = 0; i <= 41; ++i) std::getline(csv, row);  // frame 41: inside the filled gap

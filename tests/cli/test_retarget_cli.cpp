@@ -20,14 +20,10 @@ using nlohmann::json;
 
 namespace {
 
-using RunResult = stickbot::test::CliRun;
-RunResult run_retarget(const std::string& args) { return stickbot::test::run_stickbot(args); }
-std::string slurp(const std::string& p) { return stickbot::test::read_file(p); }
-// One scratch folder per test program, removed at exit.
-const std::string& dir() {
-  static const stickbot::test::TempDir d;
-  return d.path();
-}
+using stickbot::test::CliRun;
+using stickbot::test::read_file;
+using stickbot::test::run_stickbot;
+using stickbot::test::scratch_dir;
 
 // A 1.75 m stick figure standing, swinging both arms forward and up over 2 s at 30 fps.
 json synthetic_clip(int frames, bool with_nan = false) {
@@ -62,7 +58,7 @@ json synthetic_clip(int frames, bool with_nan = false) {
 }
 
 std::string write_clip(const std::string& name, const json& j) {
-  const std::string p = dir() + "/" + name;
+  const std::string p = scratch_dir() + "/" + name;
   std::ofstream(p) << j.dump();
   return p;
 }
@@ -73,15 +69,15 @@ int count_lines(const std::string& s) { return int(std::count(s.begin(), s.end()
 
 TEST(RetargetCli, SyntheticClipToG1InEveryFormat) {
   const std::string clip = write_clip("wave.json", synthetic_clip(60));
-  const std::string out = dir() + "/wave.csv", metrics = dir() + "/wave.metrics.json";
-  const RunResult r = run_retarget("retarget --input " + clip + " --robot g1 --fps 30 --out " + out +
+  const std::string out = scratch_dir() + "/wave.csv", metrics = scratch_dir() + "/wave.metrics.json";
+  const CliRun r = run_stickbot("retarget --input " + clip + " --robot g1 --fps 30 --out " + out +
                                         " --format unitree-csv --metrics " + metrics + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
-  const std::string csv = slurp(out);
+  const std::string csv = read_file(out);
   ASSERT_EQ(count_lines(csv), 60);
   const std::string first = csv.substr(0, csv.find('\n'));
   EXPECT_EQ(std::count(first.begin(), first.end(), ','), 7 + 29 - 1);
-  const json m = json::parse(slurp(metrics));
+  const json m = json::parse(read_file(metrics));
   const json s = json::parse(r.out);
   for (const char* k : {"keypoint_err_m_mean", "hand_err_m_mean", "limit_violations", "velocity_violations",
                         "com_inside_support_share", "jerk_mean", "frames_per_s", "solve_us_p99", "per_keypoint_err_m"}) {
@@ -93,19 +89,19 @@ TEST(RetargetCli, SyntheticClipToG1InEveryFormat) {
   EXPECT_LT(m["hand_err_m_mean"].get<double>(), 0.03) << m.dump();
   EXPECT_GE(m["com_inside_support_share"].get<double>(), 0.99);
   for (const std::string f : {"csv", "json", "h5"}) {
-    const std::string o = dir() + "/wave_out." + f;
-    const RunResult k = run_retarget("retarget --input " + clip + " --robot g1 --out " + o + " --format " + f);
+    const std::string o = scratch_dir() + "/wave_out." + f;
+    const CliRun k = run_stickbot("retarget --input " + clip + " --robot g1 --out " + o + " --format " + f);
     ASSERT_EQ(k.code, 0) << k.err;
     EXPECT_TRUE(fs::exists(o)) << f;
   }
-  EXPECT_EQ(count_lines(slurp(dir() + "/wave_out.csv")), 61);  // header + frames
-  EXPECT_EQ(json::parse(slurp(dir() + "/wave_out.json"))["joint_pos"].size(), 60u);
+  EXPECT_EQ(count_lines(read_file(scratch_dir() + "/wave_out.csv")), 61);  // header + frames
+  EXPECT_EQ(json::parse(read_file(scratch_dir() + "/wave_out.json"))["joint_pos"].size(), 60u);
 }
 
 TEST(RetargetCli, AutoMapAndOfflineRun) {
   const std::string clip = write_clip("wave2.json", synthetic_clip(45));
   for (const std::string extra : {"--auto-map", "--offline"}) {
-    const RunResult r = run_retarget("retarget --input " + clip + " --robot g1 " + extra + " --json");
+    const CliRun r = run_stickbot("retarget --input " + clip + " --robot g1 " + extra + " --json");
     ASSERT_EQ(r.code, 0) << extra << ": " << r.err;
     const json m = json::parse(r.out);
     EXPECT_EQ(m["limit_violations"], 0) << extra;
@@ -115,37 +111,37 @@ TEST(RetargetCli, AutoMapAndOfflineRun) {
 
 TEST(RetargetCli, BadInputExitsTwoAndWritesNothing) {
   const std::string good = write_clip("good.json", synthetic_clip(10));
-  const std::string out = dir() + "/never.csv";
+  const std::string out = scratch_dir() + "/never.csv";
   fs::remove(out);
   // a clip with a NaN (null) frame
-  RunResult r = run_retarget("retarget --input " + write_clip("nan.json", synthetic_clip(10, true)) +
+  CliRun r = run_stickbot("retarget --input " + write_clip("nan.json", synthetic_clip(10, true)) +
                                   " --robot g1 --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("frame 5 keypoint 'l_wrist' is not finite"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // a map naming an unknown link
-  json map = json::parse(slurp(stickbot::test::fixture("../../models/retarget/g1_29dof.map.json")));
+  json map = json::parse(read_file(stickbot::test::fixture("../../models/retarget/g1_29dof.map.json")));
   map["positions"][4]["link"] = "left_tentacle_link";
   const std::string bad_map = write_clip("bad.map.json", map);
-  r = run_retarget("retarget --input " + good + " --robot g1 --map " + bad_map + " --out " + out);
+  r = run_stickbot("retarget --input " + good + " --robot g1 --map " + bad_map + " --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("bad.map.json: positions[4].link: 'left_tentacle_link' is not a link"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // a URDF with no joints
-  { std::ofstream(dir() + "/empty.urdf") << R"(<robot name="e"><link name="a"/></robot>)"; }
-  r = run_retarget("retarget --input " + good + " --robot " + dir() + "/empty.urdf --auto-map --out " + out);
+  { std::ofstream(scratch_dir() + "/empty.urdf") << R"(<robot name="e"><link name="a"/></robot>)"; }
+  r = run_stickbot("retarget --input " + good + " --robot " + scratch_dir() + "/empty.urdf --auto-map --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("empty.urdf: URDF has no movable joints"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // a map missing a required keypoint of the input
   json clip = synthetic_clip(10);
   clip["names"][8] = "left_wrist_renamed";
-  r = run_retarget("retarget --input " + write_clip("renamed.json", clip) + " --robot g1 --out " + out);
+  r = run_stickbot("retarget --input " + write_clip("renamed.json", clip) + " --robot g1 --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("needs keypoint 'l_wrist'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // unknown input type
-  r = run_retarget("retarget --input " + dir() + "/x.txt --robot g1 --out " + out);
+  r = run_stickbot("retarget --input " + scratch_dir() + "/x.txt --robot g1 --out " + out);
   EXPECT_EQ(r.code, 2);
   EXPECT_FALSE(fs::exists(out));
 }
@@ -153,7 +149,7 @@ TEST(RetargetCli, BadInputExitsTwoAndWritesNothing) {
 TEST(RetargetCli, Hdm05ArmClipOnG1MeetsTheTrackingGoals) {
   STICKBOT_REQUIRE_SHARED(shared);
   const std::string S = shared + "/data/hdm05";
-  const RunResult r = run_retarget("retarget --input " + S + "/amc/HDM_bd_grabHighR_001_120.amc --asf " + S +
+  const CliRun r = run_stickbot("retarget --input " + S + "/amc/HDM_bd_grabHighR_001_120.amc --asf " + S +
                                         "/asf/HDM_bd.asf --robot g1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json m = json::parse(r.out);
@@ -166,15 +162,15 @@ TEST(RetargetCli, Hdm05ArmClipOnG1MeetsTheTrackingGoals) {
 
 TEST(RetargetCli, DatasetSequenceInput) {
   STICKBOT_REQUIRE_SHARED(shared);
-  const std::string S = shared + "/data/hdm05", ds = dir() + "/two.h5";
-  RunResult r = run_retarget("data build " + S + "/amc/HDM_bd_grabHighR_001_120.amc --map acclaim --keypoints stick24 --fps 30 -o " + ds);
+  const std::string S = shared + "/data/hdm05", ds = scratch_dir() + "/two.h5";
+  CliRun r = run_stickbot("data build " + S + "/amc/HDM_bd_grabHighR_001_120.amc --map acclaim --keypoints stick24 --fps 30 -o " + ds);
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run_retarget("retarget --input " + ds + " --sequence HDM_bd_grabHighR_001_120 --robot g1 --json");
+  r = run_stickbot("retarget --input " + ds + " --sequence HDM_bd_grabHighR_001_120 --robot g1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const json m = json::parse(r.out);
   EXPECT_LT(m["hand_err_m_mean"].get<double>(), 0.03) << m.dump();
   EXPECT_EQ(m["limit_violations"], 0);
-  r = run_retarget("retarget --input " + ds + " --sequence nope --robot g1");
+  r = run_stickbot("retarget --input " + ds + " --sequence nope --robot g1");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no sequence 'nope' (it has: HDM_bd_grabHighR_001_120)"), std::string::npos) << r.err;
 }

@@ -20,21 +20,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using RunResult = stickbot::test::CliRun;
-RunResult run_stickbot_robot(const std::string& args) { return stickbot::test::run_stickbot(args); }
-std::string slurp(const std::string& p) { return stickbot::test::read_file(p); }
-// One scratch folder per test program, removed at exit.
-const std::string& temp_dir() {
-  static const stickbot::test::TempDir d;
-  return d.path();
-}
+using stickbot::test::CliRun;
+using stickbot::test::read_file;
+using stickbot::test::run_stickbot;
+using stickbot::test::scratch_dir;
 
 std::string models() { return stickbot::test::fixture("../../models"); }
 
 // Writes a random configuration CSV over `joints` and checks `robot fk` against the reference.
 void expect_fk_matches_reference(const std::string& robot_arg, const std::string& urdf_path,
                                  const std::vector<std::string>& joints, const std::vector<std::string>& links) {
-  const std::string csv = temp_dir() + "/q.csv";
+  const std::string csv = scratch_dir() + "/q.csv";
   std::mt19937 rng(2);
   std::uniform_real_distribution<double> u(-0.6, 0.6);
   std::vector<std::map<std::string, double>> rows(6);
@@ -53,7 +49,7 @@ void expect_fk_matches_reference(const std::string& robot_arg, const std::string
   }
   std::string list;
   for (const auto& l : links) list += (list.empty() ? "" : ",") + l;
-  const RunResult r = run_stickbot_robot("robot fk " + robot_arg + " --q " + csv + " --links " + list);
+  const CliRun r = run_stickbot("robot fk " + robot_arg + " --q " + csv + " --links " + list);
   ASSERT_EQ(r.code, 0) << r.err;
   const stickbot::test::UrdfReference ref(stickbot::test::read_text(urdf_path));
   std::istringstream in(r.out);
@@ -71,7 +67,7 @@ void expect_fk_matches_reference(const std::string& robot_arg, const std::string
 }  // namespace
 
 TEST(RobotCli, InfoJsonListsJointsLimitsMassAndLimbs) {
-  const RunResult r = run_stickbot_robot("robot info g1 --json");
+  const CliRun r = run_stickbot("robot info g1 --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["dof"], 29);
@@ -81,7 +77,7 @@ TEST(RobotCli, InfoJsonListsJointsLimitsMassAndLimbs) {
   EXPECT_NEAR(j["total_mass_kg"].get<double>(), 33.34, 0.05);
   EXPECT_EQ(j["limbs"]["left_arm"]["end"], "left_wrist_yaw_link");
   EXPECT_EQ(j["limbs"]["right_leg"]["middle"], "right_knee_link");
-  const RunResult nao = run_stickbot_robot("robot info nao --json");
+  const CliRun nao = run_stickbot("robot info nao --json");
   ASSERT_EQ(nao.code, 0) << nao.err;
   const auto n = nlohmann::json::parse(nao.out);
   ASSERT_EQ(n["mimic_joints"].size(), 1u);
@@ -105,19 +101,19 @@ TEST(RobotCli, FkMatchesIndependentChainWalkOnRealRobots) {
 }
 
 TEST(RobotCli, BadInputExitsTwoWithTheFileNamed) {
-  const std::string d = temp_dir();
+  const std::string d = scratch_dir();
   { std::ofstream(d + "/nojoints.urdf") << R"(<robot name="r"><link name="a"/></robot>)"; }
-  RunResult r = run_stickbot_robot("robot info " + d + "/nojoints.urdf");
+  CliRun r = run_stickbot("robot info " + d + "/nojoints.urdf");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("nojoints.urdf: URDF has no movable joints"), std::string::npos) << r.err;
-  r = run_stickbot_robot("robot info no_such_robot");
+  r = run_stickbot("robot info no_such_robot");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("not a known robot"), std::string::npos) << r.err;
   { std::ofstream(d + "/bad.csv") << "left_knee_joint,waist_yaw_joint\n0.1,abc\n"; }
-  r = run_stickbot_robot("robot fk g1 --q " + d + "/bad.csv --links torso_link");
+  r = run_stickbot("robot fk g1 --q " + d + "/bad.csv --links torso_link");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("bad.csv:2: column 'waist_yaw_joint'"), std::string::npos) << r.err;
-  r = run_stickbot_robot("robot fk g1 --q " + d + "/bad.csv --links no_link");
+  r = run_stickbot("robot fk g1 --q " + d + "/bad.csv --links no_link");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no link named 'no_link'"), std::string::npos) << r.err;
 }

@@ -20,4 +20,9 @@ TempDir::~TempDir() {
   std::filesystem::remove_all(path_, ec);
 }
 
+const std::string& scratch_dir() {
+  static const TempDir d;
+  return d.path();
+}
+
 }  // namespace stickbot::test

@@ -18,4 +18,7 @@ class TempDir {
   std::string path_;
 };
 
+// One scratch folder shared by a whole test program, removed at exit.
+const std::string& scratch_dir();
+
 }  // namespace stickbot::test
