@@ -47,7 +47,7 @@ struct BenchInferOptions {
   std::string robot = "g1", map, lift = "martinez", rot = "stones";
   double seconds = 3, hz = 120;
   int threads = 1, frames = 600;
-  bool json = false, auto_map = false, spin = false;
+  bool json = false, auto_map = false, spin = false, float_weights = false;
 };
 
 // stick24 (models/keypoints/stick24.json order), z up, metres, 30 fps motion clock.
@@ -142,6 +142,7 @@ nlohmann::json chain_extra(const Chain& c, const RobotSetup& robot, const BenchI
     e["lift_params"] = lift_params;
     e["rot_config"] = o.rot;
     e["rot_params"] = rot_params;
+    e["weights_precision"] = o.float_weights ? "f32" : "f16";
     e["weights"] = "untrained";
   }
   return e;
@@ -249,6 +250,7 @@ void run(const BenchInferOptions& o) {
   p.keypoints = "stick24";
   p.fps = o.hz;
   p.filter.kind = FilterKind::Kalman;
+  p.half_weights = !o.float_weights;
   {  // 3D -> IK
     p.dims = 3;
     Chain chain(robot, p);
@@ -302,6 +304,8 @@ void add_bench_infer(CLI::App& bench) {
   cmd->add_option("--hz", o->hz, "input rate of the paced case and the pipeline's fps (default 120)")->check(CLI::PositiveNumber);
   cmd->add_option("--frames", o->frames, "frames of the synthetic clip (cycled; default 600)")->check(CLI::PositiveNumber);
   cmd->add_option("--threads", o->threads, "compute threads for the models (default 1)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--float-weights", o->float_weights,
+                "run the models on their float weights instead of binary16 copies (as stickbot infer --float-weights)");
   cmd->add_flag("--spin", o->spin, "paced case: wait for each frame by spinning instead of sleeping (a dedicated core)");
   cmd->add_flag("--json", o->json, "JSON lines like ../shared/bench peers");
   cmd->callback([o] { run(*o); });

@@ -102,6 +102,9 @@ void add_infer_command(CLI::App& app) {
       ->check(CLI::IsMember({"x", "y", "z"}));
   cmd->add_flag("--carry-state", o->p.carry_state,
                 "carry recurrent state across frames instead of re-running the model's training window");
+  cmd->add_flag("--float-weights", [o](int64_t) { o->p.half_weights = false; },
+                "run the models on their float weights; by default they read binary16 copies (half the bytes per frame, "
+                "outputs within ~1e-3 relative)");
   cmd->add_option("--filter", o->filter, "kalman (default) | one-euro | none")
       ->check(CLI::IsMember({"kalman", "one-euro", "none", "off"}));
   cmd->add_option("--kalman-accel", o->p.filter.kalman_acceleration, "Kalman process noise: acceleration std (m/s^2, 30)");

@@ -1,8 +1,10 @@
 #include "nn/linear.h"
 
 #include <nlohmann/json.hpp>
+#include <type_traits>
 
 #include "nn/gemm.h"
+#include "nn/half.h"
 #include "nn/init.h"
 #include "nn/parallel.h"
 
@@ -52,11 +54,33 @@ const Mat<T>& Linear<T>::forward(const Mat<T>& x, Mode mode) {
 }
 
 template <class T>
+bool Linear<T>::use_half(Index columns) {
+  if constexpr (!std::is_same_v<T, float>) {
+    return false;
+  } else {
+    if (!weight_.half || columns > kHalfMaxColumns) return false;
+    const uint64_t v = param_version_ ? *param_version_ : 0;
+    if (v != half_version_ || !param_version_) {
+      const auto W = weight_.v();
+      half_ok_ = W.allFinite() && W.cwiseAbs().maxCoeff() <= kHalfMax;
+      if (half_ok_) to_half(weight_.value, weight_.size(), weight_.half);
+      half_version_ = v;
+    }
+    return half_ok_;
+  }
+}
+
+template <class T>
 const Mat<T>& Linear<T>::forward_infer(const Mat<T>& x, const BatchNorm1d<T>* bn, const Activation<T>* act) {
   eigen_assert(x.rows() == in_);
   x_ = nullptr;
   ensure_shape(y_, out_, x.cols());
-  gemm_nn<T>(y_, weight_.W(), x, T(0), weight_scale(Mode::Infer));  // y = s W x
+  const T s = weight_scale(Mode::Infer);
+  const bool half = use_half(x.cols());
+  if constexpr (std::is_same_v<T, float>) {
+    if (half) half_gemv(weight_.half, out_, in_, x.data(), x.rows(), x.cols(), y_.data(), y_.rows());  // y = W x
+  }
+  if (!half) gemm_nn<T>(y_, weight_.W(), x, T(0), s);  // y = s W x
   if (bn) {
     bn->eval_affine(fold_a_, fold_c_);
     if (has_bias_) fold_c_ += fold_a_.cwiseProduct(bias_.v());
@@ -65,6 +89,7 @@ const Mat<T>& Linear<T>::forward_infer(const Mat<T>& x, const BatchNorm1d<T>* bn
     if (has_bias_) fold_c_ = bias_.v();
     else fold_c_.setZero(out_);
   }
+  if (half) fold_a_ *= s;  // the half product left the max-norm scale out
   // Blocks of 64 columns (out x 64 values: L2-sized for 1024 outputs) so the affine and the
   // activation read y from cache, not memory.
   constexpr Index kBlock = 64;

@@ -33,6 +33,8 @@ class Linear : public Module<T> {
   // Mode::Infer with the layers that follow folded in (either may be null):
   //   y = act(a * (s W x) + c),  a = BatchNorm's eval scale (or 1),  c = a * b + BatchNorm's shift
   // One GEMM and one pass over y, in cache-sized column blocks. No backward may follow.
+  // With half weights (Network::set_half_weights) and at most kHalfMaxColumns columns the
+  // product reads the binary16 copy of W instead (nn/half.h).
   const Mat<T>& forward_infer(const Mat<T>& x, const BatchNorm1d<T>* bn, const Activation<T>* act);
 
   const Param<T>& weight() const { return weight_; }
@@ -41,6 +43,7 @@ class Linear : public Module<T> {
 
  private:
   T weight_scale(Mode mode);  // s above (1 without max_norm)
+  bool use_half(Index columns);  // refreshes the half copy when the weights changed
 
   Index in_, out_;
   bool has_bias_;
@@ -49,6 +52,8 @@ class Linear : public Module<T> {
   const uint64_t* param_version_ = nullptr;
   uint64_t scale_version_ = ~uint64_t(0);
   T scale_ = T(1), norm_ = T(0);
+  uint64_t half_version_ = ~uint64_t(0);
+  bool half_ok_ = false;  // the weights fit binary16
   const Mat<T>* x_ = nullptr;
   Mat<T> y_, dx_;
   Vec<T> fold_a_, fold_c_;  // forward_infer's per-output affine

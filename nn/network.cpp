@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "nn/builder.h"
 #include "nn/gemm.h"
@@ -185,6 +186,14 @@ void Network<T>::bind() {
 }
 
 template <class T>
+void Network<T>::set_half_weights(bool on) {
+  if (on && !std::is_same_v<T, float>) throw std::logic_error("network: half weights are for float networks");
+  half_ = on ? FlatBuffer<uint16_t>(params_.size()) : FlatBuffer<uint16_t>();
+  for (Param<T>* p : param_list_) p->half = on && p->matrix ? half_.data() + p->offset : nullptr;
+  touch_params();  // the layers fill their copies on the next Infer pass
+}
+
+template <class T>
 void Network<T>::reset(uint64_t seed) {
   seed_ = seed;
   // Each tensor draws from its own stream keyed by its name: adding a layer does not change
@@ -244,6 +253,7 @@ Buffer<T>* Network<T>::find_buffer(const std::string& name) const {
 
 template class FlatBuffer<float>;
 template class FlatBuffer<double>;
+template class FlatBuffer<uint16_t>;
 template class Collector<float>;
 template class Collector<double>;
 template class Network<float>;

@@ -87,6 +87,13 @@ class Network {
   void set_parallel(Parallel p) { parallel_ = p; }
   Index chunk_samples() const { return chunk_; }
   void set_chunk_samples(Index n) { chunk_ = std::max<Index>(n, 1); }
+  // Binary16 copies of the weight matrices for inference (float networks; nn/half.h): in
+  // Mode::Infer a Linear layer given at most kHalfMaxColumns columns (one frame, streaming)
+  // then reads half the bytes. Each weight is rounded once (relative error <= 2^-11); the maths
+  // stays float. A matrix with a value beyond the half range, or not finite, keeps using float.
+  // Off by default; a double network throws std::logic_error.
+  void set_half_weights(bool on);
+  bool half_weights() const { return half_.size() > 0; }
   // Call after writing parameters directly (the optimizer, loading and reset do it): layers may
   // cache values derived from weights between Eval passes.
   void touch_params() { ++param_version_; }
@@ -108,6 +115,7 @@ class Network {
   std::vector<Param<T>*> param_list_;
   std::vector<Buffer<T>*> buffer_list_;
   FlatBuffer<T> params_, grads_, buffers_;
+  FlatBuffer<uint16_t> half_;  // binary16 weights at the parameters' offsets, when on
   Index num_params_ = 0;
   Index steps_ = -1;
   uint64_t random_step_ = 0;  // incremented after each Train-mode forward

@@ -41,6 +41,9 @@ struct Param {
   T* value = nullptr;   // into Network's flat parameter buffer
   T* grad = nullptr;    // into Network's flat gradient buffer
   Index offset = 0;     // element offset in the flat buffers
+  // A binary16 copy of a matrix for memory-bound inference (float networks with
+  // Network::set_half_weights on; nn/half.h); the layer refreshes it when the weights change.
+  uint16_t* half = nullptr;
 
   Index size() const { return rows * cols; }
   MatMap<T> W() const { return MatMap<T>(value, rows, cols); }

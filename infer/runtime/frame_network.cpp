@@ -2,10 +2,11 @@
 
 namespace stickbot::infer {
 
-FrameNetwork::FrameNetwork(nn::Network<float>& net, int window, bool carry) : x_(net.in_features(), 1) {
+FrameNetwork::FrameNetwork(nn::Network<float>& net, int window, FrameNetworkOptions o) : x_(net.in_features(), 1) {
   x_.setZero();
   net.set_parallel(nn::Parallel::LayerGemm);  // one frame: no data-parallel replicas
-  if (carry) stream_ = std::make_unique<nn::StreamingModel<float>>(net, 1);
+  net.set_half_weights(o.half_weights);
+  if (o.carry_state) stream_ = std::make_unique<nn::StreamingModel<float>>(net, 1);
   else window_ = std::make_unique<nn::WindowedModel<float>>(net, window < 1 ? 1 : window, 1);
   step(x_.data());  // size every workspace once, then forget the frame
   reset();

@@ -7,6 +7,9 @@
 //     trained on long sequences; with a window-trained model the state would drift from what
 //     it saw in training).
 // A window of 1 is the plain forward in both modes. No allocation after construction.
+// half_weights: the network reads binary16 copies of its weight matrices (nn/half.h) — one
+// frame is memory-bound, and a paced stream finds its weights evicted from cache between
+// frames; outputs move by the weights' rounding (relative 2^-11 per weight).
 #pragma once
 
 #include <memory>
@@ -16,9 +19,14 @@
 
 namespace stickbot::infer {
 
+struct FrameNetworkOptions {
+  bool carry_state = false;   // carry mode (else window mode)
+  bool half_weights = false;  // binary16 weight copies
+};
+
 class FrameNetwork {
  public:
-  FrameNetwork(nn::Network<float>& net, int window, bool carry_state);
+  FrameNetwork(nn::Network<float>& net, int window, FrameNetworkOptions options);
   // features: in_features values; returns the output for this frame (out_features values,
   // valid until the next step).
   const float* step(const float* features);

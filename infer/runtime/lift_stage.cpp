@@ -11,13 +11,13 @@ void require_same_keypoints(const train::ModelRuntime& model, const data::Keypoi
                                 "', the stream declares '" + set.name + "' (--keypoints " + model.keypoint_set().name + ")");
 }
 
-LiftStage::LiftStage(const std::string& path, const data::KeypointSet& set, const CameraPlacement& camera, bool carry)
+LiftStage::LiftStage(const std::string& path, const data::KeypointSet& set, const CameraPlacement& camera, FrameNetworkOptions network)
     : model_(train::ModelRuntime::load(path)), to_world_(camera.camera_to_world) {
   if (model_.task() != train::Task::Lift)
     throw std::invalid_argument(path + ": --lift-model needs a lifting model (task lift), this one is task '" +
                                 train::task_name(model_.task()) + "'");
   require_same_keypoints(model_, set, path);
-  net_ = std::make_unique<FrameNetwork>(model_.network(), model_.window(), carry);
+  net_ = std::make_unique<FrameNetwork>(model_.network(), model_.window(), network);
   const int K = model_.keypoints();
   frame_.assign(size_t(K) * 2, 0.f);
   prev_.assign(size_t(K) * 2, 0.f);

@@ -22,7 +22,7 @@ namespace stickbot::infer {
 class LiftStage {
  public:
   LiftStage(const std::string& model_path, const data::KeypointSet& stream_set, const CameraPlacement& camera,
-            bool carry_state);
+            FrameNetworkOptions network);
   bool run(const double* pixels, double* world);
   void reset();
   const train::ModelRuntime& model() const { return model_; }

@@ -58,12 +58,12 @@ Pipeline::Pipeline(const RobotModel& model, const RetargetMap& map, const Pipeli
       throw std::invalid_argument("a 2D stream (--dims 2, keypoints2d, OpenPose) needs --lift-model MODEL.h5 to become 3D");
     const CameraPlacement cam = o.camera_file.empty() ? upright_camera() : camera_from_file(o.camera_file, o.camera_index, o.camera_up);
     camera_ = cam.description;
-    lift_ = std::make_unique<LiftStage>(o.lift_model, set_, cam, o.carry_state);
+    lift_ = std::make_unique<LiftStage>(o.lift_model, set_, cam, FrameNetworkOptions{o.carry_state, o.half_weights});
   } else if (!o.lift_model.empty()) {
     throw std::invalid_argument("--lift-model lifts 2D keypoints: declare a 2D stream with --dims 2");
   }
   if (!o.rot_model.empty()) {
-    rot_ = std::make_unique<RotStage>(o.rot_model, set_, o.carry_state);
+    rot_ = std::make_unique<RotStage>(o.rot_model, set_, FrameNetworkOptions{o.carry_state, o.half_weights});
     if (rot_->input_dims() == 2 && o.dims != 2)
       throw std::invalid_argument(o.rot_model + ": a rot2d model needs a 2D stream (--dims 2)");
   }

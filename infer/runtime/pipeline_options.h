@@ -26,6 +26,7 @@ struct PipelineOptions {
   int camera_index = 0;
   std::string camera_up = "y";        // vertical axis of the camera file's world
   bool carry_state = false;           // recurrent state carried across frames (else windows)
+  bool half_weights = true;           // binary16 weight copies (infer/runtime/frame_network.h)
   double lookahead_s = 0;              // foot-lift look-ahead (s): commands delayed by it (pipeline.h)
   // smoothing, IK, safety
   FilterSettings filter;

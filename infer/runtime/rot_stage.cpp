@@ -18,7 +18,7 @@ std::string twist_name(const std::string& label) {
 
 }  // namespace
 
-RotStage::RotStage(const std::string& path, const data::KeypointSet& set, bool carry)
+RotStage::RotStage(const std::string& path, const data::KeypointSet& set, FrameNetworkOptions network)
     : model_(train::ModelRuntime::load(path)) {
   if (model_.task() == train::Task::Lift)
     throw std::invalid_argument(path + ": --rot-model needs a rotation model (task rot or rot2d), this one lifts");
@@ -33,7 +33,7 @@ RotStage::RotStage(const std::string& path, const data::KeypointSet& set, bool c
     column_.push_back(found);
   }
   for (int l = 0; l < data::kLimbs; ++l) twist_names_.push_back(twist_name(data::kLimbNames[size_t(l)]));
-  net_ = std::make_unique<FrameNetwork>(model_.network(), model_.window(), carry);
+  net_ = std::make_unique<FrameNetwork>(model_.network(), model_.window(), network);
   const int K = model_.keypoints(), d = input_dims();
   points_.assign(size_t(K) * 3, 0.f);
   frame_.assign(size_t(K) * d, 0.f);

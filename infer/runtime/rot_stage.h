@@ -20,7 +20,7 @@ namespace stickbot::infer {
 
 class RotStage {
  public:
-  RotStage(const std::string& model_path, const data::KeypointSet& pipeline_set, bool carry_state);
+  RotStage(const std::string& model_path, const data::KeypointSet& pipeline_set, FrameNetworkOptions network);
   bool run(const double* points, double* twists);
   void reset();
   train::Task task() const { return model_.task(); }
