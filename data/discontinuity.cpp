@@ -1,6 +1,8 @@
 #include "data/discontinuity.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "data/rotation.h"
 
@@ -67,6 +69,53 @@ JumpReport repair_discontinuities(Labels& L, double fps, const DiscontinuityOpti
     for (int side = 0; side < 2; ++side)
       L.arm_total[size_t(t) * 2 + side] = wrap_angle(L.twist[size_t(t) * kLimbs + side] + L.twist[size_t(t) * kLimbs + 2 + side]);
   return rep;
+}
+
+std::array<ArmBranch, 2> repair_arm_branches(Labels& L, double fps, const DiscontinuityOptions& o) {
+  std::array<ArmBranch, 2> out{};
+  const int T = L.frames;
+  if (T == 0 || L.flexion.size() < size_t(T) * 4) return out;
+  const int min_bent = std::max(1, int(std::lround(o.branch_min_bent_s * fps)));
+  for (int side = 0; side < 2; ++side) {
+    ArmBranch& b = out[size_t(side)];
+    const int lu = side, lf = 2 + side;  // upperarm_l/r, forearm_l/r
+    int bent = 0, n = 0;
+    // cost of each candidate: sum over finite frames of wrap(u + su)^2 + wrap(f + sf)^2
+    double c00 = 0, c0p = 0, cpp = 0;
+    for (int t = 0; t < T; ++t) {
+      const double u = L.twist[size_t(t) * kLimbs + lu], f = L.twist[size_t(t) * kLimbs + lf];
+      if (!std::isfinite(u) || !std::isfinite(f)) continue;
+      if (L.flexion[size_t(t) * 4 + side] >= o.branch_bent) ++bent;
+      const double u0 = u * u, up = std::pow(wrap_angle(u + kPi), 2);
+      const double f0 = f * f, fp = std::pow(wrap_angle(f + kPi), 2);
+      c00 += u0 + f0;
+      c0p += u0 + fp;
+      cpp += up + fp;
+      ++n;
+    }
+    if (n == 0) continue;
+    b.bent = bent >= min_bent;
+    b.cost_before = b.cost_after = c00 / n;
+    double best = c00;
+    if (c0p < best) best = c0p, b.upper = 0, b.fore = kPi;
+    if (!b.bent && cpp < best) best = cpp, b.upper = kPi, b.fore = kPi;
+    if (!(best < o.branch_gain * c00)) {
+      b.upper = b.fore = 0;
+      continue;
+    }
+    b.cost_after = best / n;
+    for (int t = 0; t < T; ++t) {
+      for (const auto& [l, sh] : {std::pair<int, double>{lu, b.upper}, {lf, b.fore}}) {
+        if (sh == 0) continue;
+        double& x = L.twist[size_t(t) * kLimbs + l];
+        if (!std::isfinite(x)) continue;
+        x = wrap_angle(x + sh);
+        L.mask[size_t(t) * kLimbs + l] |= kMaskRepaired;
+      }
+      L.arm_total[size_t(t) * 2 + side] = wrap_angle(L.twist[size_t(t) * kLimbs + lu] + L.twist[size_t(t) * kLimbs + lf]);
+    }
+  }
+  return out;
 }
 
 }  // namespace stickbot::data

@@ -10,6 +10,7 @@
 #include "data/fk.h"
 #include "data/normalise.h"
 #include "data/resample.h"
+#include "data/rotation.h"
 #include "data/savgol.h"
 
 namespace stickbot::data {
@@ -160,20 +161,54 @@ Sequence make_sequence(const SkeletalClip& clip, const SequenceOptions& o, const
   s.twist_method = o.twist == TwistMethod::SwingTwist ? "swing_twist" : "stones_projection";
   if (o.map.identity) fail(meta.source + ": --map none only works for marker tables; a skeleton needs a map (e.g. --map acclaim)");
   const std::vector<KeypointRule> rules = resolve_keypoints(o.set, o.map, clip.skeleton);
-  const Poses poses = forward_kinematics(clip.skeleton, clip.motion);
-  std::vector<Eigen::Vector3d> kp;
-  keypoints_from_poses(poses, rules, kp);
+  Poses poses = forward_kinematics(clip.skeleton, clip.motion);
   Labels labels;
+  Motion fixed;  // the motion with hand flips undone, when there were any
+  const Motion* motion = &clip.motion;
   const bool with_labels = o.map.has_limbs;
   if (with_labels) {
-    compute_labels(setup_labels(clip.skeleton, o.map), poses, o.twist, labels);
+    const LabelSetup setup = setup_labels(clip.skeleton, o.map);
+    compute_labels(setup, poses, o.twist, labels);
+    const std::vector<double> raw = labels.twist;
     s.jumps = repair_discontinuities(labels, clip.motion.fps, o.jumps);
+    if (o.jumps.repair && o.jumps.arm_branches) {
+      const auto arms = repair_arm_branches(labels, clip.motion.fps, o.jumps);
+      s.jumps.arms = arms;
+      // Frames whose forearm twist ended half a turn from the source's while the upper arm's did
+      // not: the hand is turned about the forearm in the source. Turn it back in the motion
+      // (segment frame * pi about the forearm's long axis, so the hand, fingers and thumb move
+      // with the label) and compute everything again from the fixed motion.
+      std::vector<std::pair<int, int>> turned;  // (frame, side)
+      for (int side = 0; side < 2; ++side)
+        for (int t = 0; t < labels.frames; ++t) {
+          const size_t u = size_t(t) * kLimbs + side, f = u + 2;
+          const double df = wrap_angle(labels.twist[f] - raw[f]), du = wrap_angle(labels.twist[u] - raw[u]);
+          if (std::abs(df) > kPi / 2 && std::abs(du) < kPi / 2) turned.emplace_back(t, side);
+        }
+      if (!turned.empty()) {
+        fixed = clip.motion;
+        for (const auto& [t, side] : turned) {
+          const int l = 2 + side;
+          const Eigen::Quaterniond half(Eigen::AngleAxisd(kPi, setup.axis_local[size_t(l)]));
+          fixed.at(t, setup.limbs[size_t(l)].segment) = (fixed.at(t, setup.limbs[size_t(l)].segment) * half).normalized();
+        }
+        motion = &fixed;
+        forward_kinematics(clip.skeleton, fixed, poses);
+        compute_labels(setup, poses, o.twist, labels);
+        s.jumps = repair_discontinuities(labels, clip.motion.fps, o.jumps);
+        repair_arm_branches(labels, clip.motion.fps, o.jumps);  // the (pi, pi) trades again
+        s.jumps.arms = arms;
+        for (const auto& [t, side] : turned) labels.mask[size_t(t) * kLimbs + 2 + side] |= kMaskRepaired;
+      }
+    }
   }
+  std::vector<Eigen::Vector3d> kp;
+  keypoints_from_poses(poses, rules, kp);
   finish(s, std::move(kp), clip.motion.fps, o, with_labels ? &labels : nullptr);
   if (o.store_motion) {
     s.has_motion = true;
     s.skeleton = clip.skeleton;
-    s.motion = resample_motion(clip.motion, s.fps);
+    s.motion = resample_motion(*motion, s.fps);
   }
   return s;
 }
