@@ -68,6 +68,7 @@ void Recurrent<T>::run(Layer& L, Work& w, const Mat<T>& x) {
   w.batch = N / w.steps;
   ensure_shape(w.pre, G, N);
   ensure_shape(w.h, s_.hidden, N);
+  if (mode_ == Mode::Infer && &w == &L.fw && rnn_infer(L, w, x)) return;
   // pre = W_ih x + biases for all steps in one GEMM (GRU keeps b_hh inside its n gate).
   const bool b_ih = s_.bias != RnnBias::None, b_hh = s_.bias == RnnBias::Double && s_.kind != RnnKind::GRU;
   if (b_ih) {

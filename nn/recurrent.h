@@ -103,6 +103,9 @@ class Recurrent : public Module<T> {
   Index layer_in(Index l) const { return l == 0 ? s_.in : s_.hidden; }
 
   void run(Layer& L, Work& w, const Mat<T>& x);  // input projection, then the cell over w.steps
+  // Mode::Infer, Elman, float, zero initial state: each step's input and recurrent products,
+  // bias and activation fused per tile of samples (nn/small_gemm.h). False when not applicable.
+  bool rnn_infer(Layer& L, Work& w, const Mat<T>& x);
   void layer_backward(Layer& L, Index l);          // L.dh holds dL/dh for every step
 
   void rnn_forward(Layer& L, Work& w);

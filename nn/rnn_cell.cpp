@@ -1,6 +1,11 @@
 // Elman RNN cell of nn/recurrent.h:  h_t = act(W_ih x_t + b + W_hh h_{t-1}).
+#include <algorithm>
+#include <type_traits>
+
 #include "nn/gemm.h"
+#include "nn/parallel.h"
 #include "nn/recurrent.h"
+#include "nn/small_gemm.h"
 
 namespace stickbot::nn {
 
@@ -38,6 +43,45 @@ void Recurrent<T>::rnn_backward(Layer& L) {
     gemm_nt<T>(L.w_hh.dW(), step_cols(L.dpre, t, T_), step_cols(w.h, t - 1, T_), t == 1 ? T(0) : T(1));
 }
 
+template <class T>
+bool Recurrent<T>::rnn_infer(Layer& L, Work& w, const Mat<T>& x) {
+  if constexpr (!std::is_same_v<T, float>) {
+    return false;
+  } else {
+    const Index H = s_.hidden;
+    if (s_.kind != RnnKind::RNN || w.h0 || !small_gemm_supported(H)) return false;
+    const Index steps = w.steps, in = x.rows();
+    const float* bias = nullptr;
+    if (s_.bias == RnnBias::Single) {
+      bias = L.b_ih.value;
+    } else if (s_.bias == RnnBias::Double) {
+      L.bsum = L.b_ih.v() + L.b_hh.v();
+      bias = L.bsum.data();
+    }
+    const float p = float(act_default_param(s_.act));
+    parallel_columns(w.batch, (in + H) * steps, [&](Index b0, Index b1) {
+      constexpr Index kChunk = 64;  // samples whose step t outputs are still in cache at step t + 1
+      for (Index c0 = b0; c0 < b1; c0 += kChunk) {
+        const Index n = std::min(kChunk, b1 - c0);
+        for (Index t = 0; t < steps; ++t) {
+          // h_t = act(W_ih x_t + b + W_hh h_{t-1}) for samples c0 .. c0 + n (h_{-1} = 0)
+          SmallGemmOperand ops[2];
+          ops[0] = {L.w_ih.value, in, x.data() + (c0 * steps + t) * in, steps * in};
+          int n_ops = 1;
+          if (t > 0) ops[n_ops++] = {L.w_hh.value, H, w.h.data() + (c0 * steps + t - 1) * H, steps * H};
+          float* h = w.h.data() + (c0 * steps + t) * H;
+          small_gemm(H, n, ops, n_ops, bias, h, steps * H);
+          Eigen::Map<Mat<float>, 0, Eigen::OuterStride<>> hb(h, H, n, Eigen::OuterStride<>(steps * H));
+          act_forward_into<float>(s_.act, p, hb, hb);
+        }
+      }
+    });
+    return true;
+  }
+}
+
+template bool Recurrent<float>::rnn_infer(Layer&, Work&, const Mat<float>&);
+template bool Recurrent<double>::rnn_infer(Layer&, Work&, const Mat<double>&);
 template void Recurrent<float>::rnn_forward(Layer&, Work&);
 template void Recurrent<double>::rnn_forward(Layer&, Work&);
 template void Recurrent<float>::rnn_backward(Layer&);

@@ -87,3 +87,34 @@ TEST(InferMode, BackwardAfterInferIsRefused) {
   net.forward(x, nn::Mode::Eval);  // Eval still supports gradients
   EXPECT_NO_THROW(net.backward(gy));
 }
+
+// The fused recurrent Infer path (Elman layers 16, 32 or 64 wide, float: nn/small_gemm.h) gives
+// Eval's outputs for stacked layers, every bias option and activation, 1-3 steps, batches with
+// column tails and on 1 and 2 threads; other widths keep the GEMM path and give them too.
+TEST(InferMode, FusedRecurrentLayersEqualEval) {
+  const int saved = nn::threads();
+  auto stack = [](nn::Index h1, nn::Index h2, const char* bias, const char* act) {
+    json layers = json::array();
+    layers.push_back({{"type", "rnn"}, {"in", 11}, {"hidden", h1}, {"nonlinearity", act}, {"bias", bias}, {"return", "sequence"}});
+    layers.push_back({{"type", "rnn"}, {"hidden", h2}, {"nonlinearity", act}, {"bias", bias}, {"return", "last"}});
+    layers.push_back({{"type", "linear"}, {"out", 5}});
+    return json{{"type", "sequential"}, {"layers", layers}};
+  };
+  for (const int t : {1, 2}) {
+    nn::set_threads(t);
+    for (const char* bias : {"single", "double", "none"})
+      for (const char* act : {"softplus", "tanh", "relu"})
+        for (const nn::Index steps : {1, 2, 3})
+          for (const auto& [h1, h2] : {std::pair<nn::Index, nn::Index>{64, 32}, {16, 48}, {20, 16}}) {
+            nn::Network<float> net(stack(h1, h2, bias, act), 4);
+            for (const nn::Index batch : {1, 7, 300}) {
+              const nn::Mat<float> x = test::random_mat(11, batch * steps, 6).cast<float>();
+              const nn::Mat<float> eval = net.forward(x, nn::Mode::Eval, steps);
+              const nn::Mat<float> infer = net.forward(x, nn::Mode::Infer, steps);
+              EXPECT_LE(max_rel_diff(infer, eval), 2e-6) << bias << " " << act << " steps " << steps << " widths " << h1
+                                                         << "," << h2 << " batch " << batch << " threads " << t;
+            }
+          }
+  }
+  nn::set_threads(saved);
+}
