@@ -62,12 +62,21 @@ void tile(const SmallGemmOperand* ops, int n_ops, const float* b, float* Y, Inde
     for (int r = 0; r < MR; ++r) store(Y + (j0 + c) * ldy + r * kWidth, acc[c][r]);
 }
 
+// The last n % NR columns as one narrower tile (R = their count).
+template <int MR, int R>
+void tail(Index r, const SmallGemmOperand* ops, int n_ops, const float* b, float* Y, Index ldy, Index j) {
+  if constexpr (R > 0) {
+    if (r == R) return tile<MR, R>(ops, n_ops, b, Y, ldy, j);
+    tail<MR, R - 1>(r, ops, n_ops, b, Y, ldy, j);
+  }
+}
+
 template <int MR>
 void columns(Index n, const SmallGemmOperand* ops, int n_ops, const float* b, float* Y, Index ldy) {
   constexpr int NR = std::min(8, kAccumulators / MR);
   Index j = 0;
   for (; j + NR <= n; j += NR) tile<MR, NR>(ops, n_ops, b, Y, ldy, j);
-  for (; j < n; ++j) tile<MR, 1>(ops, n_ops, b, Y, ldy, j);
+  tail<MR, NR - 1>(n - j, ops, n_ops, b, Y, ldy, j);
 }
 
 }  // namespace
