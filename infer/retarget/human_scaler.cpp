@@ -97,6 +97,8 @@ HumanScaler::HumanScaler(const RobotModel& model, const RetargetMap& map, const 
   }
   scale_.assign(P, 1.0);
   work_.assign(P, Eigen::Vector3d::Zero());
+  work_pos_.assign(P, Eigen::Vector3d::Zero());
+  work_dir_.assign(map.directions.size(), Eigen::Vector3d::Zero());
 
   // Robot rest pose: feet on the floor (floating base) or the URDF root at the origin.
   RobotData d(model);
@@ -230,6 +232,25 @@ void HumanScaler::calibrate(const Eigen::Vector3d* k) {
     root_scale_ = human_root_calib_.z() > 1e-6 ? robot_root_.z() / human_root_calib_.z() : 1.0;
   else
     root_scale_ = map_.scaling == Scaling::None ? 1.0 : s;
+
+  // Feet on the floor: shift the root so the lowest scaled foot target of this frame is at the
+  // robot's rest foot height (one position per contact: the first on the contact's link that is
+  // one of its keypoints).
+  root_shift_ = 0;
+  if (model_.floating_base && map_.calibrate_feet && !map_.contacts.empty()) {
+    Eigen::Vector3d root;
+    targets(k, nullptr, work_pos_.data(), work_dir_.data(), root);
+    double shift = -1e9;
+    for (const MapContact& c : map_.contacts)
+      for (int i = 0; i < P; ++i) {
+        if (pos_keypoint_[i] < 0 || map_.positions[i].link_index != c.link_index ||
+            std::find(c.human.begin(), c.human.end(), map_.positions[i].human) == c.human.end())
+          continue;
+        shift = std::max(shift, robot_point_[i].z() - work_pos_[i].z());
+        break;
+      }
+    if (shift > -1e8) root_shift_ = shift;
+  }
 }
 
 void HumanScaler::targets(const Eigen::Vector3d* k, const double* twists, Eigen::Vector3d* out_pos,
@@ -238,6 +259,7 @@ void HumanScaler::targets(const Eigen::Vector3d* k, const double* twists, Eigen:
   Eigen::Vector3d t = align_t_;
   if (model_.floating_base) {
     out_root = robot_root_ + root_scale_ * (aligned(k[root_kp_]) - human_root_calib_);
+    out_root.z() += root_shift_;
   } else {  // per-frame pelvis heading frame, hung from the robot root
     R = heading(k);
     t = -(R * k[root_kp_]);

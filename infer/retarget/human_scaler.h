@@ -11,6 +11,12 @@
 //       height         one factor: robot height / human height (Toro study, GMR)
 //       shoulder_width one factor: robot shoulder width / human shoulder width
 //       none           1
+//   * feet on the floor (floating base with contacts): segment scaling keeps lengths, not
+//     heights — a human standing with bent knees or spread feet has scaled feet above the
+//     robot's straight-legged rest feet, which the robot can only meet by dropping its feet off
+//     the ground or not at all. The root target is lowered (or raised) so that the lowest scaled
+//     foot of the calibration frame is at the height of the robot's rest foot: the robot then
+//     stands as the human does (knees bent alike) and keeps that reserve to rise on.
 // Per frame (targets()): floating base — root target = robot rest root + s_root (h_root -
 // h_root,calib) in the aligned world; targets are chained from the root target down the
 // keypoint tree, each human segment vector scaled by its factor. Fixed base — the human is
@@ -53,6 +59,9 @@ class HumanScaler {
   bool direction_active(int i) const { return dir_from_[i] >= 0 || dir_limb_[i] >= 0; }
   const Pose& rest_base() const { return rest_base_; }
   double root_scale() const { return root_scale_; }
+  // Height added to the root target so the calibration frame's scaled feet stand on the robot's
+  // floor (floating base with contacts; 0 otherwise).
+  double root_shift() const { return root_shift_; }
   const std::vector<double>& segment_scales() const { return scale_; }
   double human_floor() const { return floor_; }
   const std::vector<std::vector<int>>& contact_keypoints() const { return contact_kp_; }
@@ -79,8 +88,9 @@ class HumanScaler {
   Eigen::Matrix3d align_R_ = Eigen::Matrix3d::Identity();
   Eigen::Vector3d align_t_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d human_root_calib_ = Eigen::Vector3d::Zero();
-  double root_scale_ = 1, floor_ = 0;
+  double root_scale_ = 1, floor_ = 0, root_shift_ = 0;
   mutable std::vector<Eigen::Vector3d> work_;
+  std::vector<Eigen::Vector3d> work_pos_, work_dir_;  // calibration only
   Eigen::Matrix3d heading(const Eigen::Vector3d* k) const;  // rotation taking the human's facing to +x
   // Human body frames (columns x forward, y left, z up) in the given rotation R of the input;
   // identity when the keypoints are missing.

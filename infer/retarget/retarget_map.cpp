@@ -88,6 +88,7 @@ RetargetMap parse_map(const json& j, const std::string& source) {
   m.source = source;
   m.robot = str(j, "robot", source, "top level", false);
   m.floating_base = flag(j, "floating_base", true, source, "top level");
+  m.calibrate_feet = flag(j, "calibrate_feet", true, source, "top level");
   if (j.contains("scaling")) {
     if (!j["scaling"].is_string()) fail(source, "scaling", "expected a string");
     try {
@@ -192,6 +193,7 @@ RetargetMap parse_map(const json& j, const std::string& source) {
     m.balance_weight = num(b, "weight", m.balance_weight, source, "balance");
     m.contact_height = num(b, "contact_height", m.contact_height, source, "balance");
     m.contact_speed = num(b, "contact_speed", m.contact_speed, source, "balance");
+    m.touchdown_distance = num(b, "touchdown_distance", m.touchdown_distance, source, "balance");
   }
   if (j.contains("ik")) {
     const json& k = j["ik"];
@@ -241,6 +243,7 @@ nlohmann::json RetargetMap::to_json() const {
   json j;
   j["robot"] = robot;
   j["floating_base"] = floating_base;
+  j["calibrate_feet"] = calibrate_feet;
   j["scaling"] = scaling_name(scaling);
   j["root"] = {{"human", root_human}, {"link", root_link}, {"offset", {root_offset.x(), root_offset.y(), root_offset.z()}},
                {"weight", root_weight}};
@@ -267,7 +270,7 @@ nlohmann::json RetargetMap::to_json() const {
   j["locked"] = locked;
   j["posture"] = {{"weight", posture_weight}, {"joints", posture}};
   j["balance"] = {{"enabled", balance}, {"inscribed_circle", inscribed_circle}, {"margin", balance_margin}, {"weight", balance_weight},
-                  {"contact_height", contact_height}, {"contact_speed", contact_speed}};
+                  {"contact_height", contact_height}, {"contact_speed", contact_speed}, {"touchdown_distance", touchdown_distance}};
   j["ik"] = {{"temporal_weight", temporal_weight}, {"damping", damping}, {"iterations", iterations}};
   return j;
 }

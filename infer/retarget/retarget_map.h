@@ -78,6 +78,14 @@ struct RetargetMap {
   double balance_weight = 1e3;   // CoM pull when outside (contacts: 1e6, keypoints ~1)
   double contact_height = 0.03;   // m above the foot keypoint's lowest height (human scale)
   double contact_speed = 0.35;    // m/s horizontal
+  // > 0: a foot the human has put down becomes a robot contact (anchored, part of the support
+  // polygon) only once the robot's foot is within this horizontal distance (m) of its target, so
+  // a foot that lags in the swing lands where the human's foot is instead of being held behind
+  // it for the whole stance (0: contact as soon as the human's foot is down).
+  double touchdown_distance = 0;
+  // Floating base: lower/raise the root so the calibration frame's scaled feet stand on the
+  // floor (infer/retarget/human_scaler.h).
+  bool calibrate_feet = true;
   double temporal_weight = 1e-3;
   double damping = 1e-4;
   int iterations = 4;

@@ -94,6 +94,12 @@ Retargeter::Retargeter(const RobotModel& model, const RetargetMap& map, const st
   dir_targets_.assign(map.directions.size(), Eigen::Vector3d::Zero());
   prev_foot_.assign(map.contacts.size(), Eigen::Vector3d::Zero());
   foot_ref_z_.assign(map.contacts.size(), 0.0);
+  contact_position_.assign(map.contacts.size(), -1);
+  for (size_t c = 0; c < map.contacts.size(); ++c)
+    for (size_t i = 0; i < map.positions.size() && contact_position_[c] < 0; ++i)
+      if (map.positions[i].link_index == map.contacts[c].link_index &&
+          std::find(map.contacts[c].human.begin(), map.contacts[c].human.end(), map.positions[i].human) != map.contacts[c].human.end())
+        contact_position_[c] = int(i);
 }
 
 void Retargeter::calibrate(const Eigen::Vector3d* k) {
@@ -158,7 +164,25 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
     const Eigen::Vector3d centre = foot_centre(k, c, z);
     const double speed = have_prev_ ? (centre - prev_foot_[c]).head<2>().norm() / dt_ : 0.0;
     prev_foot_[c] = centre;
-    tasks_.contacts[c].in_contact = z - foot_ref_z_[c] < map_.contact_height && speed < map_.contact_speed;
+    bool down = z - foot_ref_z_[c] < map_.contact_height && speed < map_.contact_speed;
+    // Touchdown: a foot the human puts down is anchored where the human's (scaled) foot is,
+    // not where a lagging robot foot happens to be: the robot's sole as it is now, moved
+    // horizontally by the foot target's offset (at most touchdown_distance), flat on the floor.
+    const int pi = contact_position_[c];
+    ContactTask& ct = tasks_.contacts[c];
+    if (down && have_prev_ && map_.touchdown_distance > 0 && !ct.anchored && pi >= 0 && tasks_.positions[pi].active) {
+      const PositionTask& p = tasks_.positions[pi];
+      const Pose& foot = solver_.data().link_pose[p.link];
+      Eigen::Vector2d shift = (p.target - foot.act(p.local)).head<2>();
+      if (shift.norm() > map_.touchdown_distance) shift *= map_.touchdown_distance / shift.norm();
+      for (size_t k = 0; k < ct.sole_points.size(); ++k) {
+        ct.anchors[k] = foot.act(ct.sole_points[k]);
+        ct.anchors[k].head<2>() += shift;
+        ct.anchors[k].z() = tasks_.floor_z;
+      }
+      ct.anchored = true;
+    }
+    tasks_.contacts[c].in_contact = down;
     tasks_.contacts[c].support = support ? support[c] : 1.0;
   }
   have_prev_ = true;

@@ -68,6 +68,7 @@ class Retargeter {
   Eigen::Vector3d foot_centre(const Eigen::Vector3d* keypoints, size_t contact, double& lowest) const;
   std::vector<Eigen::Vector3d> pos_targets_, dir_targets_, prev_foot_;
   std::vector<double> foot_ref_z_;
+  std::vector<int> contact_position_;  // per contact: the map position on its link (its touchdown target), -1 = none
   Eigen::Vector3d root_target_ = Eigen::Vector3d::Zero();
   int root_task_ = -1;
   bool have_prev_ = false;

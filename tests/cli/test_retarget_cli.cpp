@@ -174,3 +174,37 @@ TEST(RetargetCli, DatasetSequenceInput) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("no sequence 'nope' (it has: HDM_bd_grabHighR_001_120)"), std::string::npos) << r.err;
 }
+
+// The calibration frame's scaled feet stand on the robot's floor (human_scaler.h: the root is
+// lowered so the robot stands with the human's bent knees). Before it, the robot stood
+// straight-legged with its feet 4-10 cm below their targets: rotateArmsBothBackward (first clip of
+// each actor) tracked at 4.06 cm mean, bd throwBasketball at 6.04 cm; with it 3.48 and 5.22 cm.
+TEST(RetargetCli, Hdm05FeetCalibrationLowersTheTrackingError) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  const std::string S = shared + "/data/hdm05";
+  auto run = [&](const std::string& clip, const std::string& actor, const std::string& extra) {
+    const CliRun r = run_stickbot("retarget --input " + S + "/amc/" + clip + " --asf " + S + "/asf/HDM_" + actor +
+                                  ".asf --robot g1 --json" + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return r.code == 0 ? json::parse(r.out) : json::object();
+  };
+  double sum = 0;
+  const std::pair<const char*, const char*> rotate[] = {{"HDM_bd_rotateArmsBothBackward1Reps_001_120.amc", "bd"},
+                                                        {"HDM_bk_rotateArmsBothBackward1Reps_005_120.amc", "bk"},
+                                                        {"HDM_dg_rotateArmsBothBackward1Reps_009_120.amc", "dg"},
+                                                        {"HDM_mm_rotateArmsBothBackward1Reps_011_120.amc", "mm"}};
+  for (const auto& [clip, actor] : rotate) {
+    const json m = run(clip, actor, "");
+    ASSERT_TRUE(m.contains("keypoint_err_m_mean")) << clip;
+    sum += m["keypoint_err_m_mean"].get<double>();
+    EXPECT_LT(m["hand_err_m_mean"].get<double>(), 0.035) << clip << " " << m.dump();
+    EXPECT_EQ(m["limit_violations"], 0) << clip;
+    EXPECT_EQ(m["velocity_violations"], 0) << clip;
+  }
+  EXPECT_LT(sum / 4, 0.038);
+  const json throw_bd = run("HDM_bd_throwBasketball_001_120.amc", "bd", "");
+  ASSERT_TRUE(throw_bd.contains("per_keypoint_err_m")) << throw_bd.dump();
+  EXPECT_LT(throw_bd["keypoint_err_m_mean"].get<double>(), 0.056) << throw_bd.dump();
+  // the feet: a straight-legged robot left them ~6-10 cm from their targets on this clip
+  EXPECT_LT(throw_bd["per_keypoint_err_m"]["l_ankle"].get<double>(), 0.055) << throw_bd.dump();
+}
