@@ -53,8 +53,8 @@ SkeletalClip toy_body(int frames) {
   return c;
 }
 
-SkeletonMap toy_map() {
-  return parse_map("toy.json", R"({"name": "toy", "landmarks": {},
+// The toy skeleton's eight limbs and lateral axis, the tail of a map JSON object.
+const std::string kToyLimbs = R"(
     "limbs": {
       "upperarm_l": {"segment": "lhum", "parent": "lclav", "from": "lhum", "to": "lrad"},
       "upperarm_r": {"segment": "rhum", "parent": "rclav", "from": "rhum", "to": "rrad"},
@@ -64,8 +64,9 @@ SkeletonMap toy_map() {
       "thigh_r": {"segment": "rfem", "parent": "rhip", "from": "rfem", "to": "rtib"},
       "shank_l": {"segment": "ltib", "parent": "lfem", "from": "ltib", "to": "lfoot"},
       "shank_r": {"segment": "rtib", "parent": "rfem", "from": "rtib", "to": "rfoot"}},
-    "lateral": {"from": "rhip", "to": "lhip"}})");
-}
+    "lateral": {"from": "rhip", "to": "lhip"}})";
+
+SkeletonMap toy_map() { return parse_map("toy.json", R"({"name": "toy", "landmarks": {},)" + kToyLimbs); }
 
 Eigen::Quaterniond aa(double angle, Eigen::Vector3d axis) { return Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis.normalized())); }
 
@@ -306,17 +307,7 @@ SequenceOptions toy_sequence_options() {
   const SkeletonMap lm = parse_map("toy_lm.json", R"({"name": "toy", "landmarks": {
       "hip_l": {"joint": "lfem"}, "hip_r": {"joint": "rfem"}, "shoulder_l": {"joint": "lhum"},
       "elbow_l": {"joint": "lrad"}, "wrist_l": {"joint": "lwri"}, "thumb_l": {"joint": "lwri", "offset": [0.03, 0, 0.05]},
-      "elbow_r": {"joint": "rrad"}, "wrist_r": {"joint": "rwri"}, "thumb_r": {"joint": "rwri", "offset": [-0.03, 0, 0.05]}},
-    "limbs": {
-      "upperarm_l": {"segment": "lhum", "parent": "lclav", "from": "lhum", "to": "lrad"},
-      "upperarm_r": {"segment": "rhum", "parent": "rclav", "from": "rhum", "to": "rrad"},
-      "forearm_l": {"segment": "lwri", "parent": "lhum", "from": "lrad", "to": "lwri"},
-      "forearm_r": {"segment": "rwri", "parent": "rhum", "from": "rrad", "to": "rwri"},
-      "thigh_l": {"segment": "lfem", "parent": "lhip", "from": "lfem", "to": "ltib"},
-      "thigh_r": {"segment": "rfem", "parent": "rhip", "from": "rfem", "to": "rtib"},
-      "shank_l": {"segment": "ltib", "parent": "lfem", "from": "ltib", "to": "lfoot"},
-      "shank_r": {"segment": "rtib", "parent": "rfem", "from": "rtib", "to": "rfoot"}},
-    "lateral": {"from": "rhip", "to": "lhip"}})");
+      "elbow_r": {"joint": "rrad"}, "wrist_r": {"joint": "rwri"}, "thumb_r": {"joint": "rwri", "offset": [-0.03, 0, 0.05]}},)" + kToyLimbs);
   o.map = lm;
   o.fps = 0;
   o.virtual_cameras.count = 0;
