@@ -8,7 +8,7 @@
 //
 // Contract
 //   float_to_half(f)   round to nearest, ties to even; |f| > 65504 (after rounding) -> +-inf,
-//                      NaN stays NaN, magnitudes below 2^-24 flush to +-0 (IEEE 754 binary16).
+//                      NaN stays NaN, magnitudes up to 2^-25 round to +-0 (IEEE 754 binary16).
 //   half_to_float(h)   exact.
 //   to_half(src, n, dst)  the same for n values.
 //   half_gemv(W, rows, cols, x, ldx, n, y, ldy)

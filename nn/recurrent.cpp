@@ -63,23 +63,24 @@ void Recurrent<T>::collect(Collector<T>& c, const std::string& prefix) {
 }
 
 template <class T>
+const T* Recurrent<T>::input_bias(Layer& L) {
+  if (s_.bias == RnnBias::None) return nullptr;
+  if (s_.bias == RnnBias::Single || s_.kind == RnnKind::GRU) return L.b_ih.value;  // GRU: b_hh in its n gate
+  L.bsum = L.b_ih.v() + L.b_hh.v();  // a named vector: colwise() = (a + b) would allocate
+  return L.bsum.data();
+}
+
+template <class T>
 void Recurrent<T>::run(Layer& L, Work& w, const Mat<T>& x) {
   const Index G = gates() * s_.hidden, N = x.cols();
   w.batch = N / w.steps;
-  ensure_shape(w.pre, G, N);
   ensure_shape(w.h, s_.hidden, N);
-  if (mode_ == Mode::Infer && &w == &L.fw && rnn_infer(L, w, x)) return;
-  // pre = W_ih x + biases for all steps in one GEMM (GRU keeps b_hh inside its n gate).
-  const bool b_ih = s_.bias != RnnBias::None, b_hh = s_.bias == RnnBias::Double && s_.kind != RnnKind::GRU;
-  if (b_ih) {
-    if (b_hh) {
-      L.bsum = L.b_ih.v() + L.b_hh.v();  // a named vector: colwise() = (a + b) would allocate
-      w.pre.colwise() = L.bsum;
-    } else {
-      w.pre.colwise() = L.b_ih.v();
-    }
-  }
-  gemm_nn<T>(w.pre, L.w_ih.W(), x, b_ih ? T(1) : T(0));
+  if (mode_ == Mode::Infer && &w == &L.fw && rnn_infer(L, w, x)) return;  // needs no pre
+  ensure_shape(w.pre, G, N);
+  // pre = W_ih x + biases for all steps in one GEMM
+  const T* bias = input_bias(L);
+  if (bias) w.pre.colwise() = Eigen::Map<const Vec<T>>(bias, G);
+  gemm_nn<T>(w.pre, L.w_ih.W(), x, bias ? T(1) : T(0));
   switch (s_.kind) {
     case RnnKind::RNN: rnn_forward(L, w); break;
     case RnnKind::LSTM: lstm_forward(L, w); break;

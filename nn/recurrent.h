@@ -106,6 +106,8 @@ class Recurrent : public Module<T> {
   // Mode::Infer, Elman, float, zero initial state: each step's input and recurrent products,
   // bias and activation fused per tile of samples (nn/small_gemm.h). False when not applicable.
   bool rnn_infer(Layer& L, Work& w, const Mat<T>& x);
+  // The bias the input projection adds (null without biases): b_ih, or b_ih + b_hh (in L.bsum).
+  const T* input_bias(Layer& L);
   void layer_backward(Layer& L, Index l);          // L.dh holds dL/dh for every step
 
   void rnn_forward(Layer& L, Work& w);

@@ -51,13 +51,7 @@ bool Recurrent<T>::rnn_infer(Layer& L, Work& w, const Mat<T>& x) {
     const Index H = s_.hidden;
     if (s_.kind != RnnKind::RNN || w.h0 || !small_gemm_supported(H)) return false;
     const Index steps = w.steps, in = x.rows();
-    const float* bias = nullptr;
-    if (s_.bias == RnnBias::Single) {
-      bias = L.b_ih.value;
-    } else if (s_.bias == RnnBias::Double) {
-      L.bsum = L.b_ih.v() + L.b_hh.v();
-      bias = L.bsum.data();
-    }
+    const float* bias = input_bias(L);
     const float p = float(act_default_param(s_.act));
     parallel_columns(w.batch, (in + H) * steps, [&](Index b0, Index b1) {
       constexpr Index kChunk = 64;  // samples whose step t outputs are still in cache at step t + 1
