@@ -1,8 +1,9 @@
-// Keypoint smoothing (OpenCV's constant-velocity Kalman filter, One-Euro), hold / extrapolation
+// Keypoint smoothing (a constant-velocity Kalman filter checked against OpenCV's, One-Euro), hold / extrapolation
 // of missing points, the outlier gate, and that none of it allocates per frame.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/video/tracking.hpp>
 #include <random>
 
 #include "infer/runtime/kalman_point.h"
@@ -24,7 +25,7 @@ FilterSettings settings(FilterKind k) {
 
 TEST(KalmanPoint, TracksConstantVelocityAndSmoothsNoiseAsTheTheorySays) {
   // The steady-state error of a constant-velocity Kalman filter follows from the Riccati
-  // recursion; the OpenCV-backed filter must reach it on a long noisy constant-velocity track.
+  // recursion; the filter must reach it on a long noisy constant-velocity track.
   const double dt = 1.0 / 30, sa = 0.5, sm = 0.02;
   double p00 = sm * sm, p01 = 0, p11 = 1;
   for (int i = 0; i < 5000; ++i) {
@@ -61,6 +62,64 @@ TEST(KalmanPoint, TracksConstantVelocityAndSmoothsNoiseAsTheTheorySays) {
   // the track has no acceleration at all: the velocity is better than the filter's own bound
   EXPECT_LT(std::sqrt(vel / n), expected_vel);
   EXPECT_NEAR(k.velocity(0), 0.5, 3 * expected_vel);
+}
+
+// The reference: OpenCV's general filter with the full 2*dims-state model, as
+// kalman_point.h describes it. Same states and covariances step by step, through missing
+// measurements (predict only) and a restart.
+TEST(KalmanPoint, EqualsOpenCvsKalmanFilterOnTheFullModel) {
+  const double dt = 1.0 / 120, sa = 3.0, sm = 0.015;
+  for (int dims : {1, 3}) {
+    const int n = 2 * dims;
+    cv::KalmanFilter cvk(n, dims, 0, CV_64F);
+    cvk.transitionMatrix = cv::Mat::eye(n, n, CV_64F);
+    cvk.measurementMatrix = cv::Mat::zeros(dims, n, CV_64F);
+    cvk.processNoiseCov = cv::Mat::zeros(n, n, CV_64F);
+    for (int d = 0; d < dims; ++d) {
+      cvk.transitionMatrix.at<double>(d, dims + d) = dt;
+      cvk.measurementMatrix.at<double>(d, d) = 1;
+      cvk.processNoiseCov.at<double>(d, d) = sa * sa * std::pow(dt, 4) / 4;
+      cvk.processNoiseCov.at<double>(d, dims + d) = cvk.processNoiseCov.at<double>(dims + d, d) = sa * sa * std::pow(dt, 3) / 2;
+      cvk.processNoiseCov.at<double>(dims + d, dims + d) = sa * sa * dt * dt;
+    }
+    cvk.measurementNoiseCov = cv::Mat::eye(dims, dims, CV_64F) * (sm * sm);
+    auto cv_reset = [&](const double* z) {
+      cvk.statePost.setTo(0);
+      cvk.errorCovPost.setTo(0);
+      for (int d = 0; d < dims; ++d) {
+        cvk.statePost.at<double>(d) = z[d];
+        cvk.errorCovPost.at<double>(d, d) = sm * sm;
+        cvk.errorCovPost.at<double>(dims + d, dims + d) = 1.0;
+      }
+    };
+    KalmanPoint k(dims, dt, sa, sm);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0, sm);
+    std::uniform_real_distribution<double> u(0, 1);
+    double z[3] = {0.3, -0.2, 1.1};
+    k.reset(z);
+    cv_reset(z);
+    double worst = 0;
+    for (int t = 1; t <= 3000; ++t) {
+      for (int d = 0; d < dims; ++d) z[d] = std::sin(0.01 * t * (d + 1)) + noise(rng);
+      if (t == 1500) {  // a lost point found again
+        k.reset(z);
+        cv_reset(z);
+        continue;
+      }
+      k.predict();
+      cvk.predict();
+      if (u(rng) < 0.8) {  // a fifth of the frames have no measurement
+        k.correct(z);
+        cvk.correct(cv::Mat(dims, 1, CV_64F, z));
+      }
+      for (int d = 0; d < dims; ++d) {
+        worst = std::max(worst, std::abs(k.position(d) - cvk.statePost.at<double>(d)));
+        worst = std::max(worst, std::abs(k.velocity(d) - cvk.statePost.at<double>(dims + d)));
+      }
+    }
+    EXPECT_LT(worst, 1e-9) << dims << " coordinates";
+  }
 }
 
 TEST(OneEuro, FollowsASlowSignalSmoothlyAndAStepQuickly) {
