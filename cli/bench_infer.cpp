@@ -12,7 +12,11 @@
 //                                 latency from a frame's release to its command (queueing and
 //                                 wake-up included), frames dropped when a newer one was already
 //                                 waiting (as the UDP input does), frames_per_s = commands / s;
-//                                 --spin waits for each frame on a spinning core instead of asleep
+//                                 the wait mirrors stickbot infer's for a live input: asleep until
+//                                 --wake-ahead-ms before the release, then the models' weights are
+//                                 warmed and the release is awaited awake (infer/runtime/
+//                                 stream_loop.h); --wake-ahead-ms 0: asleep until the release;
+//                                 --spin: awake the whole period
 // what: latency_us_p50, latency_us_p99, frames_per_s. The motion is a synthetic stick24 person
 // swinging its arms and squatting; 2D frames are its pixels in an upright camera 3 m away, and
 // the lifting model's output statistics put its lifted poses around that person, 2 cm apart
@@ -45,7 +49,7 @@ namespace fs = std::filesystem;
 
 struct BenchInferOptions {
   std::string robot = "g1", map, lift = "martinez", rot = "stones";
-  double seconds = 3, hz = 120;
+  double seconds = 3, hz = 120, wake_ahead_ms = 1.0;
   int threads = 1, frames = 600;
   bool json = false, auto_map = false, spin = false, float_weights = false;
 };
@@ -199,11 +203,16 @@ void bench_paced(const std::string& name, Chain& chain, const std::vector<std::s
   auto release = [&](long i) { return t0 + std::chrono::duration_cast<clock_type::duration>(std::chrono::duration<double>(i * period)); };
   long i = 0;
   while (i < N) {
-    if (o.spin) {
-      while (clock_type::now() < release(i)) {
+    const auto due = release(i);
+    if (!o.spin && o.wake_ahead_ms > 0) {  // as the live loop: nap, warm, then wait awake
+      std::this_thread::sleep_until(due - std::chrono::microseconds(long(std::lround(o.wake_ahead_ms * 1e3))));
+      chain.pipeline->prefetch_models();
+    }
+    if (o.spin || o.wake_ahead_ms > 0) {
+      while (clock_type::now() < due) {
       }
     } else {
-      std::this_thread::sleep_until(release(i));
+      std::this_thread::sleep_until(due);
     }
     // every frame released by now is waiting: only the newest is processed (latest-only)
     const auto now = clock_type::now();
@@ -224,7 +233,8 @@ void bench_paced(const std::string& name, Chain& chain, const std::vector<std::s
   e["frames_dropped"] = dropped;
   e["latency_us_max"] = h.max();
   e["budget_us"] = 1e6 * period;
-  e["wait"] = o.spin ? "spin" : "sleep";
+  e["wait"] = o.spin ? "spin" : o.wake_ahead_ms > 0 ? "wake_ahead" : "sleep";
+  e["wake_ahead_ms"] = o.spin ? 0.0 : o.wake_ahead_ms;
   e["cpu_us_p50"] = cpu.percentile(50);
   e["cpu_us_p99"] = cpu.percentile(99);
   print_bench({"case", name, "latency_us_p50", 1, h.percentile(50), o.threads, e}, o.json);
@@ -306,6 +316,10 @@ void add_bench_infer(CLI::App& bench) {
   cmd->add_option("--threads", o->threads, "compute threads for the models (default 1)")->check(CLI::PositiveNumber);
   cmd->add_flag("--float-weights", o->float_weights,
                 "run the models on their float weights instead of binary16 copies (as stickbot infer --float-weights)");
+  cmd->add_option("--wake-ahead-ms", o->wake_ahead_ms,
+                  "paced case: wake this long before each release and warm the models, as stickbot infer does "
+                  "(default 1; 0 = sleep until the release)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--spin", o->spin, "paced case: wait for each frame by spinning instead of sleeping (a dedicated core)");
   cmd->add_flag("--json", o->json, "JSON lines like ../shared/bench peers");
   cmd->callback([o] { run(*o); });

@@ -26,7 +26,7 @@ struct InferCli {
   std::string input = "-", input_format = "jsonl", robot, map, out = "-", format = "json", record, filter = "kalman";
   bool auto_map = false, pace = false, keep_all = false, stats = false, json = false, quiet = false;
   int dims = 0, threads = 1;
-  double timeout = 0.5;
+  double timeout = 0.5, wake_ahead_ms = 1.0;
 };
 
 void run(InferCli& o) {
@@ -60,6 +60,7 @@ void run(InferCli& o) {
   lo.timeout_s = o.timeout;
   lo.pace = o.pace;
   lo.quiet = o.quiet;
+  lo.wake_ahead_s = o.wake_ahead_ms * 1e-3;
   const LoopResult res = run_stream_loop(pipeline, *source, *out, writer, record.get(), record_writer.get(), lo);
   if (res.signal && !o.quiet) std::cerr << "stickbot infer: stopped by signal " << res.signal << "\n";
   if (res.output_closed && !o.quiet) std::cerr << "stickbot infer: the output closed; stopping\n";
@@ -130,6 +131,10 @@ void add_infer_command(CLI::App& app) {
   cmd->add_option("--record", o->record, "also write every command to FILE in the unitree-csv layout");
   cmd->add_option("--timeout", o->timeout,
                   "seconds of input silence before holding the last safe pose (live inputs; 0.5; 0 = never)");
+  cmd->add_option("--wake-ahead-ms", o->wake_ahead_ms,
+                  "live inputs: wake this long before the next frame is due (1/fps after the last), warm the models "
+                  "and poll until it comes, so it is not delayed by waking up (default 1; 0 = always sleep)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--pace", o->pace, "release file frames at their time stamps (replay in real time)");
   cmd->add_flag("--keep-all", o->keep_all, "UDP: process every datagram, even when newer ones are waiting");
   cmd->add_flag("--stats", o->stats, "at exit, print latency p50/p99/max, frames in/out/held/dropped, rejections to stderr");

@@ -193,6 +193,29 @@ void Network<T>::set_half_weights(bool on) {
   touch_params();  // the layers fill their copies on the next Infer pass
 }
 
+namespace {
+
+// One load per 64-byte line, summed so the compiler keeps the loads.
+unsigned touch_lines(const void* data, size_t bytes) {
+  const unsigned char* p = static_cast<const unsigned char*>(data);
+  unsigned sum = 0;
+  for (size_t i = 0; i < bytes; i += 64) sum += p[i];
+  return bytes ? sum + p[bytes - 1] : sum;
+}
+
+}  // namespace
+
+template <class T>
+void Network<T>::prefetch_weights() const {
+  unsigned sum = 0;
+  for (const Param<T>* p : param_list_)
+    sum += p->half ? touch_lines(p->half, size_t(p->size()) * sizeof(uint16_t))
+                   : touch_lines(p->value, size_t(p->size()) * sizeof(T));
+  sum += touch_lines(buffers_.data(), size_t(buffers_.size()) * sizeof(T));
+  volatile unsigned sink = sum;
+  (void)sink;
+}
+
 template <class T>
 void Network<T>::reset(uint64_t seed) {
   seed_ = seed;

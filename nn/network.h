@@ -94,6 +94,11 @@ class Network {
   // Off by default; a double network throws std::logic_error.
   void set_half_weights(bool on);
   bool half_weights() const { return half_.size() > 0; }
+  // Reads one byte of every cache line of the weights an Infer pass reads (the binary16 copy of
+  // a matrix when half weights are on, else its float values; biases and buffers), so that a
+  // real-time loop idling between frames can bring them back into cache before the next frame
+  // instead of during it. No allocation; the values are unchanged.
+  void prefetch_weights() const;
   // Call after writing parameters directly (the optimizer, loading and reset do it): layers may
   // cache values derived from weights between Eval passes.
   void touch_params() { ++param_version_; }

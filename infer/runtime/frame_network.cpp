@@ -2,7 +2,7 @@
 
 namespace stickbot::infer {
 
-FrameNetwork::FrameNetwork(nn::Network<float>& net, int window, FrameNetworkOptions o) : x_(net.in_features(), 1) {
+FrameNetwork::FrameNetwork(nn::Network<float>& net, int window, FrameNetworkOptions o) : net_(net), x_(net.in_features(), 1) {
   x_.setZero();
   net.set_parallel(nn::Parallel::LayerGemm);  // one frame: no data-parallel replicas
   net.set_half_weights(o.half_weights);

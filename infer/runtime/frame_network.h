@@ -31,9 +31,13 @@ class FrameNetwork {
   // valid until the next step).
   const float* step(const float* features);
   void reset();
+  // The network's weights back into cache (nn::Network::prefetch_weights), for a paced loop's
+  // idle time before a frame.
+  void prefetch() const { net_.prefetch_weights(); }
   int inputs() const { return int(x_.rows()); }
 
  private:
+  const nn::Network<float>& net_;
   std::unique_ptr<nn::WindowedModel<float>> window_;
   std::unique_ptr<nn::StreamingModel<float>> stream_;
   nn::Mat<float> x_;

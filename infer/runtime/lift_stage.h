@@ -25,6 +25,7 @@ class LiftStage {
             FrameNetworkOptions network);
   bool run(const double* pixels, double* world);
   void reset();
+  void prefetch() const { net_->prefetch(); }
   const train::ModelRuntime& model() const { return model_; }
 
  private:

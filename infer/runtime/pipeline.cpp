@@ -116,6 +116,11 @@ Pipeline::Pipeline(const RobotModel& model, const RetargetMap& map, const Pipeli
   }
 }
 
+void Pipeline::prefetch_models() const {
+  if (lift_) lift_->prefetch();
+  if (rot_) rot_->prefetch();
+}
+
 std::string Pipeline::describe() const {
   std::string s = set_.name + " " + std::to_string(options_.dims) + "D at " + std::to_string(int(std::lround(options_.fps))) +
                   " Hz";

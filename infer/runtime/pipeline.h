@@ -69,6 +69,9 @@ class Pipeline {
   const Command* drain();
   int lookahead_frames() const { return lookahead_; }
   void input_silence();
+  // The models' weights back into cache ahead of a frame that is due (a paced stream idles
+  // between frames and other work evicts them): call in the idle time; changes no state.
+  void prefetch_models() const;
   // A line that did not parse: counted as a frame in and a rejection.
   void reject(const char* reason) {
     ++counters_.frames_in;

@@ -23,6 +23,7 @@ class RotStage {
   RotStage(const std::string& model_path, const data::KeypointSet& pipeline_set, FrameNetworkOptions network);
   bool run(const double* points, double* twists);
   void reset();
+  void prefetch() const { net_->prefetch(); }
   train::Task task() const { return model_.task(); }
   int input_dims() const { return model_.task() == train::Task::Rot ? 3 : 2; }
   const std::vector<std::string>& twist_names() const { return twist_names_; }  // l_upperarm, ...

@@ -36,6 +36,8 @@ LoopResult run_stream_loop(Pipeline& pipeline, StreamSource& source, OutputChann
   auto last_input = start, last_heartbeat = start;
   bool silent = false;
   double last_t = 0, pace_t0 = NAN;
+  auto next_due = start;  // when the next live frame should come (the last arrival + period)
+  bool rate_known = false, warmed = false;
   long logged = 0, line = 0;
   auto emit = [&](const Command* c) {
     if (!c) return true;
@@ -57,6 +59,17 @@ LoopResult run_stream_loop(Pipeline& pipeline, StreamSource& source, OutputChann
     if (source.live() && o.timeout_s > 0) {
       const double quiet_for = seconds_since(last_input);
       wait = silent ? std::max(0.0, period - seconds_since(last_heartbeat)) : std::max(0.0, o.timeout_s - quiet_for);
+    }
+    if (source.live() && o.wake_ahead_s > 0 && rate_known && !silent) {
+      const double to_due = std::chrono::duration<double>(next_due - clock_type::now()).count();
+      if (to_due > o.wake_ahead_s) {  // nap until the window opens
+        const double nap = to_due - o.wake_ahead_s;
+        wait = wait < 0 ? nap : std::min(wait, nap);
+      } else if (to_due > -o.wake_ahead_s) {  // in the window: warm the weights once, then poll
+        if (!warmed) pipeline.prefetch_models();
+        warmed = true;
+        wait = 0;
+      }
     }
     const char *b = nullptr, *e = nullptr;
     const ReadStatus st = source.next(wait, b, e);
@@ -105,6 +118,9 @@ LoopResult run_stream_loop(Pipeline& pipeline, StreamSource& source, OutputChann
     if (silent && !o.quiet) std::fprintf(stderr, "stickbot infer: input resumed\n");
     silent = false;
     last_input = arrived;
+    next_due = arrived + std::chrono::duration_cast<clock_type::duration>(std::chrono::duration<double>(period));
+    rate_known = true;
+    warmed = false;
     if (st == ReadStatus::TooLong) {
       pipeline.reject("line longer than 1 MiB");
       continue;

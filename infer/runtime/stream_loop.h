@@ -11,6 +11,13 @@
 // written; CPU time of the thread over the same span. Rejected lines are logged for the first
 // `log_rejections` and counted always. pace = true (files): frames are released at their time
 // stamps (t) instead of as fast as they can be read.
+// Waking ahead (live sources, wake_ahead_s > 0): frames of a live stream come at the pipeline's
+// fps, so the next one is due 1/fps after the last arrived. From wake_ahead_s before that until
+// wake_ahead_s after it the loop brings the models' weights back into cache once
+// (Pipeline::prefetch_models) and then polls the input without sleeping: a frame due then finds
+// the loop awake (no scheduler wake-up, ~0.1-0.5 ms on a VM) and its weights warm. Outside that
+// window, and for a stream that does not keep its rate, the loop blocks as usual. Cost: up to
+// 2 * wake_ahead_s of one core per frame.
 #pragma once
 
 #include <string>
@@ -30,6 +37,7 @@ struct LoopOptions {
   bool pace = false;
   int log_rejections = 10;
   bool quiet = false;
+  double wake_ahead_s = 0.001;  // 0 = always block until input
 };
 
 struct LoopResult {

@@ -150,13 +150,18 @@ TEST(Half, FollowsWeightChangesAndKeepsFloatBeyondTheHalfRange) {
   EXPECT_THROW(d.set_half_weights(true), std::logic_error);
 }
 
-TEST(Half, OneFrameDoesNotAllocate) {
+TEST(Half, OneFrameAndTheWeightPrefetchDoNotAllocate) {
   if (!test::AllocCounter::available()) GTEST_SKIP() << "allocation counting is off under AddressSanitizer";
   nn::Network<float> net(nn::martinez_architecture({34, 51, 256, 2, 0.5, true, 1.0}), 5);
   net.set_half_weights(true);
   const nn::Mat<float> x = test::random_mat(34, 1, 9).cast<float>();
   net.forward(x, nn::Mode::Infer);
+  const nn::Mat<float> before = net.forward(x, nn::Mode::Infer);
   test::AllocCounter c;
-  for (int i = 0; i < 10; ++i) net.forward(x, nn::Mode::Infer);
+  for (int i = 0; i < 10; ++i) {
+    net.prefetch_weights();  // the paced loop's warm-up between frames: no allocation, no change
+    net.forward(x, nn::Mode::Infer);
+  }
   EXPECT_EQ(c.count(), 0u);
+  EXPECT_EQ(net.forward(x, nn::Mode::Infer), before);
 }
