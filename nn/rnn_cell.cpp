@@ -6,6 +6,7 @@
 #include "nn/parallel.h"
 #include "nn/recurrent.h"
 #include "nn/small_gemm.h"
+#include "nn/softplus_table.h"
 
 namespace stickbot::nn {
 
@@ -53,8 +54,9 @@ bool Recurrent<T>::rnn_infer(Layer& L, Work& w, const Mat<T>& x) {
     const Index steps = w.steps, in = x.rows();
     const float* bias = input_bias(L);
     const float p = float(act_default_param(s_.act));
+    const bool table_softplus = s_.act == Act::Softplus && p == 1.0f && softplus_table_supported(H);
     parallel_columns(w.batch, (in + H) * steps, [&](Index b0, Index b1) {
-      constexpr Index kChunk = 64;  // samples whose step t outputs are still in cache at step t + 1
+      constexpr Index kChunk = 72;  // in cache from step t to t + 1; 72 = 12 x 6 = 9 x 8 columns: no tail tiles
       for (Index c0 = b0; c0 < b1; c0 += kChunk) {
         const Index n = std::min(kChunk, b1 - c0);
         for (Index t = 0; t < steps; ++t) {
@@ -65,8 +67,12 @@ bool Recurrent<T>::rnn_infer(Layer& L, Work& w, const Mat<T>& x) {
           if (t > 0) ops[n_ops++] = {L.w_hh.value, H, w.h.data() + (c0 * steps + t - 1) * H, steps * H};
           float* h = w.h.data() + (c0 * steps + t) * H;
           small_gemm(H, n, ops, n_ops, bias, h, steps * H);
-          Eigen::Map<Mat<float>, 0, Eigen::OuterStride<>> hb(h, H, n, Eigen::OuterStride<>(steps * H));
-          act_forward_into<float>(s_.act, p, hb, hb);
+          if (table_softplus) {
+            softplus_table(h, H, n, steps * H);
+          } else {
+            Eigen::Map<Mat<float>, 0, Eigen::OuterStride<>> hb(h, H, n, Eigen::OuterStride<>(steps * H));
+            act_forward_into<float>(s_.act, p, hb, hb);
+          }
         }
       }
     });
