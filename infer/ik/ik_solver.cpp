@@ -27,9 +27,9 @@ IkSolver::IkSolver(const RobotModel& model, IkSettings settings)
       data_(model),
       qp_(model.nv(), kMaxBalanceRows),
       H_(model.nv(), model.nv()),
-      J6_(6, model.nv()),
       J3_(3, model.nv()),
       A3_(3, model.nv()),
+      cj_(model),
       g_(model.nv()),
       lo_(model.nv()),
       hi_(model.nv()),
@@ -53,9 +53,21 @@ void IkSolver::integrate(const RobotModel& model, IkState& state, const Eigen::V
   state.q += dx.tail(model.nq());
 }
 
-void IkSolver::accumulate(const Eigen::MatrixXd& A, const Eigen::VectorXd& e, double w) {
-  H_.noalias() += w * A.transpose() * A;
-  g_.noalias() += w * A.transpose() * e;
+template <class Rows, class Residual>
+void IkSolver::add_normal_equations(const CompactJacobian& cj, const Rows& A, const Residual& e, double w) {
+  // H += w A^T A, g += w A^T e on the compact columns only. Both triangles of H are kept (the
+  // support path's indices are not sorted, and H is symmetric by contract).
+  for (int j = 0; j < cj.cols; ++j) {
+    const int cjx = cj.index[j];
+    const auto aj = A.col(j);
+    g_[cjx] += w * aj.dot(e);
+    for (int i = 0; i < j; ++i) {
+      const double v = w * A.col(i).dot(aj);
+      H_(cj.index[i], cjx) += v;
+      H_(cjx, cj.index[i]) += v;
+    }
+    H_(cjx, cjx) += w * aj.squaredNorm();
+  }
 }
 
 void IkSolver::bounds(const IkTasks& tasks, const IkState& state, double radius) {
@@ -160,35 +172,30 @@ void IkSolver::build_qp(const IkTasks& tasks, const IkState& state) {
   g_.setZero();
   for (const PositionTask& t : tasks.positions) {
     if (!t.active || t.weight <= 0) continue;
-    point_jacobian(model_, data_, t.link, t.local, J3_);
+    compact_jacobian(model_, data_, t.link, t.local, false, cj_);
     const Eigen::Vector3d e = t.target - data_.link_pose[t.link].act(t.local);
-    H_.noalias() += t.weight * J3_.transpose() * J3_;
-    g_.noalias() += t.weight * J3_.transpose() * e;
+    add_normal_equations(cj_, cj_.J.topRows<3>(), e, t.weight);
   }
   for (const DirectionTask& t : tasks.directions) {
     if (!t.active || t.weight <= 0) continue;
-    frame_jacobian(model_, data_, t.link, Eigen::Vector3d::Zero(), J6_);
+    compact_jacobian(model_, data_, t.link, Eigen::Vector3d::Zero(), true, cj_);
     const Eigen::Vector3d v = data_.link_pose[t.link].R * t.local_axis;
-    // v' = v + w x v = v - [v]x w  =>  residual t - v - (-[v]x) Jw dx
-    Eigen::Matrix3d vx;
-    vx << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-    A3_.noalias() = -vx * J6_.bottomRows<3>();
+    // v' = v + w x v = v - v x w  =>  residual t - v - (w x v), column by column of Jw
+    for (int j = 0; j < cj_.cols; ++j) A3_.col(j) = Eigen::Vector3d(cj_.J.col(j).tail<3>()).cross(v);
     const Eigen::Vector3d e = t.target - v;
-    H_.noalias() += t.weight * A3_.transpose() * A3_;
-    g_.noalias() += t.weight * A3_.transpose() * e;
+    add_normal_equations(cj_, A3_, e, t.weight);
   }
   for (const ContactTask& c : tasks.contacts) {
     for (size_t k = 0; k < c.sole_points.size(); ++k) {
       const Eigen::Vector3d x = data_.link_pose[c.link].act(c.sole_points[k]);
       if (c.in_contact && c.anchored) {
-        point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
+        compact_jacobian(model_, data_, c.link, c.sole_points[k], false, cj_);
         const Eigen::Vector3d e = c.anchors[k] - x;
-        H_.noalias() += settings_.contact_weight * J3_.transpose() * J3_;
-        g_.noalias() += settings_.contact_weight * J3_.transpose() * e;
+        add_normal_equations(cj_, cj_.J.topRows<3>(), e, settings_.contact_weight);
       } else if (x.z() < tasks.floor_z || c.in_contact) {  // in contact, not anchored yet: flat on the floor
-        point_jacobian(model_, data_, c.link, c.sole_points[k], J3_);
-        H_.noalias() += settings_.floor_weight * J3_.row(2).transpose() * J3_.row(2);
-        g_.noalias() += settings_.floor_weight * (tasks.floor_z - x.z()) * J3_.row(2).transpose();
+        compact_jacobian(model_, data_, c.link, c.sole_points[k], false, cj_);
+        const Eigen::Matrix<double, 1, 1> e(tasks.floor_z - x.z());
+        add_normal_equations(cj_, cj_.J.row(2), e, settings_.floor_weight);
       }
     }
   }

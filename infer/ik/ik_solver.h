@@ -31,6 +31,7 @@
 #include "infer/ik/inequality_qp.h"
 #include "infer/ik/ik_tasks.h"
 #include "infer/ik/support_polygon.h"
+#include "infer/kinematics/jacobian.h"
 #include "infer/robot/robot_data.h"
 
 namespace stickbot::infer {
@@ -91,7 +92,9 @@ class IkSolver {
   void build_support(const IkTasks& tasks, SupportPolygon& polygon) const;
 
  private:
-  void accumulate(const Eigen::MatrixXd& A, const Eigen::VectorXd& e, double w);  // rows of A
+  // H_ += w A^T A, g_ += w A^T e for task rows A (r x cj.cols) on the compact columns of cj.
+  template <class Rows, class Residual>
+  void add_normal_equations(const CompactJacobian& cj, const Rows& A, const Residual& e, double w);
   void bounds(const IkTasks& tasks, const IkState& state, double radius);
   void build_qp(const IkTasks& tasks, const IkState& state);  // H_, g_ of the tasks at the current FK
   // Balance rows of the QP for the current FK (C_, d_); returns their count and the CoM margin.
@@ -104,7 +107,9 @@ class IkSolver {
   InequalityQp qp_;
   bool first_ = true;
   IkState prev_;
-  Eigen::MatrixXd H_, J6_, J3_, A3_;
+  Eigen::MatrixXd H_, J3_;                 // J3_: the CoM Jacobian
+  Eigen::Matrix<double, 3, Eigen::Dynamic> A3_;  // a direction task's rows on cj_'s columns
+  CompactJacobian cj_;
   Eigen::VectorXd g_, lo_, hi_, dx_;
   Eigen::MatrixXd C_;
   Eigen::VectorXd d_;

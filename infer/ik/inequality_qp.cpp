@@ -24,11 +24,51 @@ InequalityQp::InequalityQp(int n, int max_rows)
       z_(n),
       r_(n),
       u_(n),
+      diag_inv_(n),
       active_(n),
       is_active_(2 * n + max_rows),
-      llt_(n),
       empty_C_(0, n),
       empty_d_(0) {}
+
+bool InequalityQp::factorize(const Eigen::MatrixXd& H) {
+  // Cholesky H = L L^T (lower triangle of H, left-looking) with R_ as scratch: the active-set
+  // loop only uses R_ after this. Plain loops over contiguous column pieces (axpy form, which
+  // the compiler vectorises): at n ~ 35 Eigen's blocked LLT and triangular solve spend more in
+  // blocking and GEMM dispatch than in arithmetic, and per-segment expressions in setup.
+  const int n = n_;
+  double* L = R_.data();
+  const double* h = H.data();
+  for (int j = 0; j < n; ++j) {
+    double* lj = L + size_t(j) * n;
+    const double* hj = h + size_t(j) * n;
+    for (int i = j; i < n; ++i) lj[i] = hj[i];
+    for (int k = 0; k < j; ++k) {
+      const double* lk = L + size_t(k) * n;
+      const double f = lk[j];
+      for (int i = j; i < n; ++i) lj[i] -= f * lk[i];
+    }
+    const double pivot = lj[j];
+    if (!(pivot > 0) || !std::isfinite(pivot)) return false;
+    const double inv = 1 / std::sqrt(pivot);
+    for (int i = j; i < n; ++i) lj[i] *= inv;
+    diag_inv_[j] = 1 / lj[j];  // the substitution below multiplies: a divide per entry is a latency chain
+  }
+  // M = L^-1 column by column (forward substitution, axpy form), then J = M^T = L^-T.
+  double* M = J_.data();
+  for (int c = 0; c < n; ++c) {
+    double* x = M + size_t(c) * n;
+    for (int i = 0; i < n; ++i) x[i] = 0;
+    x[c] = 1;
+    for (int k = c; k < n; ++k) {
+      const double* lk = L + size_t(k) * n;
+      const double xk = x[k] * diag_inv_[k];
+      x[k] = xk;
+      for (int i = k + 1; i < n; ++i) x[i] -= xk * lk[i];
+    }
+  }
+  J_.transposeInPlace();
+  return true;
+}
 
 double InequalityQp::slack(int p, const Eigen::VectorXd& x) const {
   if (p < n_) return x[p] - (*lo_)[p];
@@ -54,7 +94,7 @@ void InequalityQp::add_active(int p, double u) {
   for (int j = n_ - 1; j > q_; --j) {
     const double a = dvec_[j - 1], b = dvec_[j];
     if (b == 0) continue;
-    const double h = std::hypot(a, b), c = a / h, s = b / h;
+    const double h = std::sqrt(a * a + b * b), c = a / h, s = b / h;  // no hypot: entries are far from overflow
     dvec_[j - 1] = h;
     dvec_[j] = 0;
     for (int i = 0; i < n_; ++i) {
@@ -82,7 +122,7 @@ void InequalityQp::drop_active(int l) {
   for (int j = l; j + 1 < q_; ++j) {
     const double a = R_(j, j), b = R_(j + 1, j);
     if (b == 0) continue;
-    const double h = std::hypot(a, b), c = a / h, s = b / h;
+    const double h = std::sqrt(a * a + b * b), c = a / h, s = b / h;  // no hypot: entries are far from overflow
     for (int k = j; k + 1 < q_; ++k) {
       const double x0 = R_(j, k), x1 = R_(j + 1, k);
       R_(j, k) = c * x0 + s * x1;
@@ -115,12 +155,9 @@ int InequalityQp::solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, cons
   assert(H.rows() == n_ && g.size() == n_ && x.size() == n_ && m <= max_rows_);
   assert(m == 0 || (C.cols() == n_ && C.rows() >= m && d.size() >= m));
   C_ = &C, d_rows_ = &d, lo_ = &lo, hi_ = &hi;
-  llt_.compute(H);
-  if (llt_.info() != Eigen::Success) return kNotPositiveDefinite;
-  J_.setIdentity();
-  llt_.matrixU().solveInPlace(J_);  // L^T J = I: J = L^-T, so J J^T = H^-1
-  x = g;
-  llt_.solveInPlace(x);  // the unconstrained minimiser
+  if (!factorize(H)) return kNotPositiveDefinite;
+  r_.noalias() = J_.transpose() * g;  // the unconstrained minimiser H^-1 g = J J^T g
+  x.noalias() = J_ * r_;
   q_ = 0;
   const int total = 2 * n_ + m;
   is_active_.head(total).setZero();

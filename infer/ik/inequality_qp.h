@@ -19,7 +19,6 @@
 // which satisfies only some constraints: the caller must relax and solve again).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace stickbot::infer {
@@ -44,6 +43,7 @@ class InequalityQp {
   // Constraint p: p < n lower bound of x_p, p < 2n upper bound of x_(p-n), else general row p-2n;
   // all in the form s_p(x) = n_p^T x - b_p >= 0.
   double slack(int p, const Eigen::VectorXd& x) const;
+  bool factorize(const Eigen::MatrixXd& H);  // J_ = L^-T for H = L L^T; false if H is not positive definite
   void project(int p);  // d_ = J^T n_p
   void add_active(int p, double u);
   void drop_active(int l);
@@ -52,10 +52,9 @@ class InequalityQp {
   const Eigen::MatrixXd* C_ = nullptr;
   const Eigen::VectorXd *d_rows_ = nullptr, *lo_ = nullptr, *hi_ = nullptr;
   Eigen::MatrixXd J_, R_;
-  Eigen::VectorXd dvec_, z_, r_, u_;
+  Eigen::VectorXd dvec_, z_, r_, u_, diag_inv_;
   Eigen::VectorXi active_;
   Eigen::Matrix<signed char, Eigen::Dynamic, 1> is_active_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd empty_C_;
   Eigen::VectorXd empty_d_;
 };

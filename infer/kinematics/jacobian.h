@@ -7,9 +7,18 @@
 // A base perturbation v = (dp, w) moves the root as p += dp, R = exp([w]x) R (world frame), and
 // a mimic joint adds multiplier * its column to its master's. J must already have the right
 // shape (it is overwritten, never resized: no allocation).
+//
+// compact_jacobian: the same Jacobian restricted to the columns it can be non-zero in — the
+// floating base's 6 and one per joint variable on the link's support path (a G1 wrist: 16 of
+// 35). Sums of J^T W J over many tasks (the IK's normal equations) then cost O(k^2) per task
+// instead of a dense nv x nv product. out.index[j] is the velocity index of compact column j
+// (unique: a mimic joint's column is added to its master's), out.J.leftCols(out.cols) the
+// values (rows 0-2 linear; rows 3-5 angular, only filled when `angular`). CompactJacobian is
+// sized for the model once; compact_jacobian does not allocate.
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "infer/robot/robot_data.h"
 
@@ -22,5 +31,15 @@ void point_jacobian(const RobotModel& model, const RobotData& data, int link, co
                     Eigen::Ref<Eigen::MatrixXd> J);
 void frame_jacobian(const RobotModel& model, const RobotData& data, int link, const Eigen::Vector3d& local_point,
                     Eigen::Ref<Eigen::MatrixXd> J);
+
+struct CompactJacobian {
+  explicit CompactJacobian(const RobotModel& model) : index(model.nv(), -1), J(6, model.nv()) {}
+  int cols = 0;
+  std::vector<int> index;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+};
+
+void compact_jacobian(const RobotModel& model, const RobotData& data, int link, const Eigen::Vector3d& local_point,
+                      bool angular, CompactJacobian& out);
 
 }  // namespace stickbot::infer

@@ -179,6 +179,27 @@ TEST(InequalityQp, GeneralRowsSatisfyKkt) {
   EXPECT_GT(infeasible, 0);
 }
 
+// The solver's own Cholesky and L^-T at the IK's size and scale (a G1: n = 35, contact weights
+// 1e6 beside damping 1e-4): with loose bounds the answer is H^-1 g; an indefinite H is refused.
+TEST(InequalityQp, FactorisationAtIkScaleAndIndefiniteH) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  const int dim = 35;
+  Eigen::MatrixXd A(40, dim);
+  for (int i = 0; i < A.size(); ++i) A.data()[i] = n(rng);
+  A.topRows(8) *= 1e3;  // contact rows, weight 1e6
+  Eigen::MatrixXd H = A.transpose() * A + 1e-4 * Eigen::MatrixXd::Identity(dim, dim);
+  Eigen::VectorXd g(dim), x(dim);
+  for (int i = 0; i < dim; ++i) g[i] = n(rng);
+  const Eigen::VectorXd lo = Eigen::VectorXd::Constant(dim, -1e9), hi = -lo;
+  InequalityQp qp(dim, 4);
+  ASSERT_EQ(qp.solve(H, g, lo, hi, x), 0);
+  const Eigen::VectorXd ref = H.ldlt().solve(g);
+  EXPECT_LT((x - ref).norm(), 1e-6 * ref.norm());
+  H(dim - 1, dim - 1) = -1;
+  EXPECT_EQ(qp.solve(H, g, lo, hi, x), InequalityQp::kNotPositiveDefinite);
+}
+
 TEST(InequalityQp, DetectsInfeasibleRows) {
   const Eigen::MatrixXd H = Eigen::MatrixXd::Identity(2, 2);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(2), lo = Eigen::VectorXd::Constant(2, -1), hi = -lo, x(2), d(2);

@@ -239,3 +239,61 @@ TEST(CenterOfMass, MatchesDirectSumAndIsAllocationFree) {
   }
   EXPECT_EQ(counter.count(), 0u);
 }
+
+namespace {
+
+// The compact Jacobian, scattered to its velocity indices, must be the dense one: every
+// non-zero column covered exactly once (a mimic's column folded into its master's).
+void expect_compact_matches_dense(const RobotModel& m, int trials) {
+  RobotData d(m);
+  CompactJacobian cj(m);
+  Eigen::MatrixXd J(6, m.nv()), S(6, m.nv());
+  std::mt19937 rng(11);
+  const Eigen::Vector3d off(0.04, 0.01, -0.03);
+  for (int t = 0; t < trials; ++t) {
+    forward_kinematics(m, d, random_base(rng), random_q(m, rng));
+    for (int l = 0; l < int(m.links.size()); ++l) {
+      for (bool angular : {false, true}) {
+        frame_jacobian(m, d, l, off, J);
+        if (!angular) J.bottomRows<3>().setZero();
+        compact_jacobian(m, d, l, off, angular, cj);
+        S.setZero();
+        std::vector<int> seen(m.nv(), 0);
+        for (int j = 0; j < cj.cols; ++j) {
+          ASSERT_GE(cj.index[j], 0);
+          ASSERT_LT(cj.index[j], m.nv());
+          ASSERT_EQ(seen[cj.index[j]]++, 0) << m.name << " link " << m.links[l].name << " column listed twice";
+          S.col(cj.index[j]).head<3>() = cj.J.col(j).head<3>();
+          if (angular) S.col(cj.index[j]).tail<3>() = cj.J.col(j).tail<3>();
+        }
+        ASSERT_LT((S - J).cwiseAbs().maxCoeff(), 1e-12) << m.name << " link " << m.links[l].name << " angular " << angular;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST(Jacobian, CompactMatchesDenseWithMimicsAndIsAllocationFree) {
+  for (bool floating : {false, true}) {
+    SCOPED_TRACE(floating);
+    expect_compact_matches_dense(load_urdf_string(stickbot::test::kToyUrdf, "toy.urdf", {floating}), 5);
+  }
+  RobotModel m = load_urdf_string(stickbot::test::kToyUrdf, "toy.urdf", {true});
+  RobotData d(m);
+  CompactJacobian cj(m);
+  std::mt19937 rng(5);
+  forward_kinematics(m, d, random_base(rng), random_q(m, rng));
+  if (!stickbot::test::AllocCounter::available()) GTEST_SKIP() << "allocation counting unavailable (sanitizer)";
+  stickbot::test::AllocCounter counter;
+  for (int l = 0; l < int(m.links.size()); ++l) compact_jacobian(m, d, l, Eigen::Vector3d(0.1, 0, 0), true, cj);
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+TEST(Jacobian, CompactMatchesDenseOnRealRobots) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  for (const auto& r : stickbot::test::real_robots()) {
+    SCOPED_TRACE(r.name);
+    expect_compact_matches_dense(load_urdf_file(shared + "/" + r.path, {true}), 1);
+  }
+}
