@@ -68,7 +68,8 @@ void to_half(const float* src, Index n, uint16_t* dst) {
 namespace {
 
 // y(:, k) += W(:, j) x(j, k) over all j, N columns of x at once. Eight weight columns per sweep
-// over y: eight sequential read streams keep the memory system busy when W comes from DRAM,
+// over y (16 rows per vector with AVX-512, else 8): eight sequential read streams keep the
+// memory system busy when W comes from DRAM,
 // while y (rows floats per column) stays in L1.
 template <int N>
 void gemv_accumulate(const uint16_t* W, Index rows, Index cols, const float* x, Index ldx, float* y, Index ldy) {
@@ -78,7 +79,22 @@ void gemv_accumulate(const uint16_t* W, Index rows, Index cols, const float* x, 
   const Index rows8 = rows & ~Index(7);
   for (; j + kSweep <= cols; j += kSweep) {
     const uint16_t* w = W + j * rows;
-    for (Index i = 0; i < rows8; i += 8) {
+    Index i = 0;
+#ifdef __AVX512F__
+    for (; i + 16 <= rows; i += 16) {  // 16 rows per vector: half the instructions per weight
+      __m512 wc[kSweep];
+      for (Index c = 0; c < kSweep; ++c)
+        wc[c] = _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + c * rows + i)));
+      for (int k = 0; k < N; ++k) {
+        const float* xk = x + k * ldx + j;
+        float* yk = y + k * ldy + i;
+        __m512 acc = _mm512_loadu_ps(yk);
+        for (Index c = 0; c < kSweep; ++c) acc = _mm512_fmadd_ps(wc[c], _mm512_set1_ps(xk[c]), acc);
+        _mm512_storeu_ps(yk, acc);
+      }
+    }
+#endif
+    for (; i < rows8; i += 8) {
       __m256 wc[kSweep];
       for (Index c = 0; c < kSweep; ++c)
         wc[c] = _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(w + c * rows + i)));

@@ -75,7 +75,7 @@ TEST(Half, FloatsRoundToTheNearestHalfTiesToEven) {
 
 TEST(Half, GemvEqualsTheDoubleProductOfTheRoundedWeights) {
   struct Shape { nn::Index rows, cols; };
-  for (const Shape s : {Shape{1024, 34}, Shape{51, 1024}, Shape{7, 13}, Shape{16, 8}, Shape{1, 1}})
+  for (const Shape s : {Shape{1024, 34}, Shape{51, 1024}, Shape{59, 40}, Shape{7, 13}, Shape{16, 8}, Shape{1, 1}})
     for (nn::Index n = 1; n <= nn::kHalfMaxColumns; ++n) {
       const nn::Mat<float> W = test::random_mat(s.rows, s.cols, 3).cast<float>();
       std::vector<uint16_t> h(size_t(W.size()));
