@@ -93,6 +93,21 @@ void gemv_accumulate(const uint16_t* W, Index rows, Index cols, const float* x, 
         _mm512_storeu_ps(yk, acc);
       }
     }
+#if defined(__AVX512BW__) && defined(__AVX512VL__)
+    if (i < rows) {  // the last rows % 16 under a mask (a lifting net's 69 outputs: 5 rows)
+      const __mmask16 m = __mmask16((1u << (rows - i)) - 1);
+      __m512 wc[kSweep];
+      for (Index c = 0; c < kSweep; ++c) wc[c] = _mm512_cvtph_ps(_mm256_maskz_loadu_epi16(m, w + c * rows + i));
+      for (int k = 0; k < N; ++k) {
+        const float* xk = x + k * ldx + j;
+        float* yk = y + k * ldy + i;
+        __m512 acc = _mm512_maskz_loadu_ps(m, yk);
+        for (Index c = 0; c < kSweep; ++c) acc = _mm512_fmadd_ps(wc[c], _mm512_set1_ps(xk[c]), acc);
+        _mm512_mask_storeu_ps(yk, m, acc);
+      }
+      continue;
+    }
+#endif
 #endif
     for (; i < rows8; i += 8) {
       __m256 wc[kSweep];
