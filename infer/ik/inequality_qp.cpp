@@ -53,20 +53,23 @@ bool InequalityQp::factorize(const Eigen::MatrixXd& H) {
     for (int i = j; i < n; ++i) lj[i] *= inv;
     diag_inv_[j] = 1 / lj[j];  // the substitution below multiplies: a divide per entry is a latency chain
   }
-  // M = L^-1 column by column (forward substitution, axpy form), then J = M^T = L^-T.
-  double* M = J_.data();
-  for (int c = 0; c < n; ++c) {
-    double* x = M + size_t(c) * n;
-    for (int i = 0; i < n; ++i) x[i] = 0;
-    x[c] = 1;
-    for (int k = c; k < n; ++k) {
-      const double* lk = L + size_t(k) * n;
-      const double xk = x[k] * diag_inv_[k];
-      x[k] = xk;
-      for (int i = k + 1; i < n; ++i) x[i] -= xk * lk[i];
+  // J = L^-T, right-looking on J's columns: J^T = L^-1 is lower, so column i of J is row i of
+  // L^-1 (entries 0..i). Row k of L^-1 is final once scaled; it then eliminates L(i, k) from
+  // the rows below. Every update is an axpy over contiguous columns of J, with the factor read
+  // from L: the column-by-column forward substitution instead reloads each entry right after a
+  // vector store wrote it, and stalls on store forwarding.
+  J_.setIdentity();
+  double* J = J_.data();
+  for (int k = 0; k < n; ++k) {
+    double* jk = J + size_t(k) * n;
+    for (int i = 0; i <= k; ++i) jk[i] *= diag_inv_[k];
+    const double* lk = L + size_t(k) * n;
+    for (int i = k + 1; i < n; ++i) {
+      double* ji = J + size_t(i) * n;
+      const double f = lk[i];
+      for (int c = 0; c <= k; ++c) ji[c] -= f * jk[c];
     }
   }
-  J_.transposeInPlace();
   return true;
 }
 
