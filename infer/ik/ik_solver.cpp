@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "infer/kinematics/center_of_mass.h"
 #include "infer/kinematics/forward_kinematics.h"
@@ -17,6 +18,25 @@ constexpr double kUnbounded = 1e9;
 Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
   const Eigen::AngleAxisd aa(R);
   return aa.angle() * aa.axis();
+}
+
+// Every joint before its ancestors, the floating base last: links are in topological order, so
+// walking them backwards visits children first. A task's Jacobian is non-zero on its link's
+// root path only, so H couples a joint with its ancestors and descendants only, and in this
+// order its Cholesky factor has no fill-in (infer/ik/inequality_qp.h).
+Eigen::VectorXi elimination_order(const RobotModel& model) {
+  const int b = model.base_dofs(), nv = model.nv();
+  Eigen::VectorXi order(nv);
+  std::vector<char> placed(nv, 0);
+  int k = 0;
+  for (int l = int(model.links.size()) - 1; l >= 1; --l) {
+    const int v = model.links[l].q_index < 0 ? -1 : b + model.links[l].q_index;
+    if (v >= 0 && !placed[v]) placed[v] = 1, order[k++] = v;  // a mimic's master: its deepest link's place
+  }
+  for (int v = b; v < nv; ++v)
+    if (!placed[v]) order[k++] = v;  // joints no link moves (none in a valid model)
+  for (int v = b - 1; v >= 0; --v) order[k++] = v;
+  return order;
 }
 
 }  // namespace
@@ -37,6 +57,7 @@ IkSolver::IkSolver(const RobotModel& model, IkSettings settings)
       C_(kMaxBalanceRows, model.nv()),
       d_(kMaxBalanceRows) {
   prev_.q = Eigen::VectorXd::Zero(model.nq());
+  qp_.set_elimination_order(elimination_order(model));
 }
 
 void IkSolver::integrate(const RobotModel& model, IkState& state, const Eigen::VectorXd& dx) {

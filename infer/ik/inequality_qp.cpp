@@ -20,6 +20,8 @@ InequalityQp::InequalityQp(int n, int max_rows)
       max_rows_(max_rows),
       J_(n, n),
       R_(n, n),
+      Jp_(n, n),
+      order_(Eigen::VectorXi::LinSpaced(n, 0, n - 1)),
       dvec_(n),
       z_(n),
       r_(n),
@@ -30,21 +32,28 @@ InequalityQp::InequalityQp(int n, int max_rows)
       empty_C_(0, n),
       empty_d_(0) {}
 
+void InequalityQp::set_elimination_order(const Eigen::VectorXi& order) {
+  assert(order.size() == n_);
+  order_ = order;
+}
+
 bool InequalityQp::factorize(const Eigen::MatrixXd& H) {
-  // Cholesky H = L L^T (lower triangle of H, left-looking) with R_ as scratch: the active-set
+  // Cholesky P H P^T = L L^T (lower triangle, left-looking) with R_ as scratch: the active-set
   // loop only uses R_ after this. Plain loops over contiguous column pieces (axpy form, which
   // the compiler vectorises): at n ~ 35 Eigen's blocked LLT and triangular solve spend more in
-  // blocking and GEMM dispatch than in arithmetic, and per-segment expressions in setup.
+  // blocking and GEMM dispatch than in arithmetic. Updates by an exact zero of L are skipped
+  // (they change nothing): with a good elimination order most are.
   const int n = n_;
   double* L = R_.data();
-  const double* h = H.data();
+  const int* perm = order_.data();
   for (int j = 0; j < n; ++j) {
     double* lj = L + size_t(j) * n;
-    const double* hj = h + size_t(j) * n;
-    for (int i = j; i < n; ++i) lj[i] = hj[i];
+    const double* hj = H.data() + size_t(perm[j]) * n;
+    for (int i = j; i < n; ++i) lj[i] = hj[perm[i]];
     for (int k = 0; k < j; ++k) {
       const double* lk = L + size_t(k) * n;
       const double f = lk[j];
+      if (f == 0) continue;
       for (int i = j; i < n; ++i) lj[i] -= f * lk[i];
     }
     const double pivot = lj[j];
@@ -53,23 +62,30 @@ bool InequalityQp::factorize(const Eigen::MatrixXd& H) {
     for (int i = j; i < n; ++i) lj[i] *= inv;
     diag_inv_[j] = 1 / lj[j];  // the substitution below multiplies: a divide per entry is a latency chain
   }
-  // J = L^-T, right-looking on J's columns: J^T = L^-1 is lower, so column i of J is row i of
-  // L^-1 (entries 0..i). Row k of L^-1 is final once scaled; it then eliminates L(i, k) from
-  // the rows below. Every update is an axpy over contiguous columns of J, with the factor read
-  // from L: the column-by-column forward substitution instead reloads each entry right after a
-  // vector store wrote it, and stalls on store forwarding.
-  J_.setIdentity();
-  double* J = J_.data();
+  // Jp = L^-T, right-looking on Jp's columns: Jp^T = L^-1 is lower, so column i of Jp is row i
+  // of L^-1 (entries 0..i, zero before the first non-zero `first`). Row k of L^-1 is final once
+  // scaled; it then eliminates L(i, k) from the rows below. Every update is an axpy over
+  // contiguous columns with the factor read from L: the column-by-column forward substitution
+  // instead reloads each entry right after a vector store wrote it, and stalls on store
+  // forwarding.
+  Jp_.setIdentity();
+  double* J = Jp_.data();
   for (int k = 0; k < n; ++k) {
     double* jk = J + size_t(k) * n;
-    for (int i = 0; i <= k; ++i) jk[i] *= diag_inv_[k];
+    int first = 0;
+    while (jk[first] == 0) ++first;  // jk[k] != 0
+    for (int c = first; c <= k; ++c) jk[c] *= diag_inv_[k];
     const double* lk = L + size_t(k) * n;
     for (int i = k + 1; i < n; ++i) {
-      double* ji = J + size_t(i) * n;
       const double f = lk[i];
-      for (int c = 0; c <= k; ++c) ji[c] -= f * jk[c];
+      if (f == 0) continue;
+      double* ji = J + size_t(i) * n;
+      for (int c = first; c <= k; ++c) ji[c] -= f * jk[c];
     }
   }
+  // J = P^T Jp: row a of Jp is variable perm[a]'s row.
+  for (int c = 0; c < n; ++c)
+    for (int a = 0; a < n; ++a) J_(perm[a], c) = Jp_(a, c);
   return true;
 }
 

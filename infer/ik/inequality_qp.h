@@ -35,6 +35,13 @@ class InequalityQp {
   int solve(const Eigen::MatrixXd& H, const Eigen::VectorXd& g, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
             Eigen::VectorXd& x);
 
+  // Elimination order of the Cholesky factorisation (a permutation of 0..n-1; default identity).
+  // Any order gives the same solution up to round-off; a good one skips work on H's zeros. For
+  // IK normal equations, H(i, j) != 0 only where joints i and j share a root path: ordering
+  // every joint before its ancestors (floating base last) makes L as sparse as H (no fill-in,
+  // Featherstone's LTL argument) and most of the factorisation's updates vanish.
+  void set_elimination_order(const Eigen::VectorXi& order);
+
   // Multipliers of the active general rows after a successful solve (for tests): lambda[k] >= 0,
   // 0 for inactive rows.
   double row_multiplier(int k) const;
@@ -43,7 +50,8 @@ class InequalityQp {
   // Constraint p: p < n lower bound of x_p, p < 2n upper bound of x_(p-n), else general row p-2n;
   // all in the form s_p(x) = n_p^T x - b_p >= 0.
   double slack(int p, const Eigen::VectorXd& x) const;
-  bool factorize(const Eigen::MatrixXd& H);  // J_ = L^-T for H = L L^T; false if H is not positive definite
+  // J_ = P^T L^-T for P H P^T = L L^T (so J_ J_^T = H^-1); false if H is not positive definite
+  bool factorize(const Eigen::MatrixXd& H);
   void project(int p);  // d_ = J^T n_p
   void add_active(int p, double u);
   void drop_active(int l);
@@ -51,7 +59,8 @@ class InequalityQp {
   int n_, max_rows_, q_ = 0;
   const Eigen::MatrixXd* C_ = nullptr;
   const Eigen::VectorXd *d_rows_ = nullptr, *lo_ = nullptr, *hi_ = nullptr;
-  Eigen::MatrixXd J_, R_;
+  Eigen::MatrixXd J_, R_, Jp_;  // Jp_: L^-T in elimination order, scratch of factorize()
+  Eigen::VectorXi order_;
   Eigen::VectorXd dvec_, z_, r_, u_, diag_inv_;
   Eigen::VectorXi active_;
   Eigen::Matrix<signed char, Eigen::Dynamic, 1> is_active_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <random>
 
 #include "infer/ik/box_qp.h"
@@ -196,6 +197,18 @@ TEST(InequalityQp, FactorisationAtIkScaleAndIndefiniteH) {
   ASSERT_EQ(qp.solve(H, g, lo, hi, x), 0);
   const Eigen::VectorXd ref = H.ldlt().solve(g);
   EXPECT_LT((x - ref).norm(), 1e-6 * ref.norm());
+  // another elimination order, tight bounds and general rows: the same optimum
+  Eigen::VectorXd lo2 = Eigen::VectorXd::Constant(dim, -0.05), hi2 = -lo2, x1(dim), x2(dim);
+  Eigen::MatrixXd C(3, dim);
+  for (int i = 0; i < C.size(); ++i) C.data()[i] = n(rng);
+  const Eigen::VectorXd d = Eigen::VectorXd::Constant(3, 0.01);
+  ASSERT_GT(qp.solve(H, g, lo2, hi2, C, d, 3, x1), 0);
+  Eigen::VectorXi order(dim);
+  for (int i = 0; i < dim; ++i) order[i] = i;
+  std::shuffle(order.data(), order.data() + dim, rng);
+  qp.set_elimination_order(order);
+  ASSERT_GT(qp.solve(H, g, lo2, hi2, C, d, 3, x2), 0);
+  EXPECT_LT((x2 - x1).cwiseAbs().maxCoeff(), 1e-9);
   H(dim - 1, dim - 1) = -1;
   EXPECT_EQ(qp.solve(H, g, lo, hi, x), InequalityQp::kNotPositiveDefinite);
 }
