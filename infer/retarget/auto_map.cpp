@@ -126,6 +126,36 @@ LimbDetection detect_limbs(const RobotModel& m) {
   return r;
 }
 
+namespace {
+
+// The head keypoint. A head link above the shoulders carries it. A robot without one (G1: the
+// fallback head is a waist link, below the chest, whose 45 cm error to the human head was a third
+// of the map's mean error) gets it on the torso, above the shoulders' midpoint by half an arm's
+// length (a human's head centre is about that far above the shoulder line), rigid on the chest
+// like the shoulders; optional, so inputs without a head keypoint still run.
+void add_head(const RobotModel& m, const RobotData& d, const LimbDetection& lb, RetargetMap& map) {
+  MapPosition p;
+  p.human = "head";
+  p.weight = 0.3;
+  p.optional = true;
+  const Eigen::Vector3d mid =
+      lb.has_arms() ? Eigen::Vector3d(0.5 * (d.link_pose[lb.left_arm.start].p + d.link_pose[lb.right_arm.start].p))
+                    : Eigen::Vector3d::Zero();
+  if (lb.head >= 0 && (lb.torso < 0 || d.link_pose[lb.head].p.z() > mid.z())) {
+    p.link = m.links[lb.head].name;
+  } else if (lb.torso >= 0) {
+    const Pose& torso = d.link_pose[lb.torso];
+    p.link = m.links[lb.torso].name;
+    p.offset = torso.R.transpose() * (mid + Eigen::Vector3d(0, 0, 0.5 * lb.left_arm.length) - torso.p);
+    p.rigid = "chest";
+  } else {
+    return;
+  }
+  map.positions.push_back(p);
+}
+
+}  // namespace
+
 RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
   if (!lb.has_arms()) throw std::invalid_argument(m.source + ": --auto-map found no pair of arms in the kinematic tree");
   RobotData d(m);
@@ -162,7 +192,7 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
     up.weight = 0.3;
     map.directions.push_back(up);
   }
-  if (lb.head >= 0) add("head", lb.head, 0.3);
+  add_head(m, d, lb, map);
   const char* side[2] = {"l_", "r_"};
   const Limb* arms[2] = {&lb.left_arm, &lb.right_arm};
   for (int s = 0; s < 2; ++s) {

@@ -13,7 +13,10 @@
 //   * elbow/knee: the limb joint nearest the middle of the limb's joint-to-joint path length.
 //   * torso: the common ancestor of the arms; pelvis: the root link.
 // auto_map(model, limbs): positions for pelvis (root), chest, head, shoulders, elbows, wrists,
-// hips, knees, ankles; torso and forearm directions; foot contacts (sole rectangle sized from
+// hips, knees, ankles; torso and forearm directions. The head (optional) rides on the detected
+// head link when that lies above the shoulders, else on the torso link half an arm's length
+// above the shoulders' midpoint, rigid on the chest (a robot without a head joint: the fallback
+// head link can be a waist link below the chest, which cannot follow a human head); foot contacts (sole rectangle sized from
 // the leg length at the lowest descendant frame of the foot) and balance when legs exist.
 // Throws std::invalid_argument when no arm pair is found (nothing to retarget).
 #pragma once

@@ -160,6 +160,23 @@ TEST(RetargetCli, Hdm05ArmClipOnG1MeetsTheTrackingGoals) {
   EXPECT_GE(m["com_inside_support_share"].get<double>(), 0.99);
 }
 
+// Issue #6: the map derived from the URDF tree tracks within 1.5x of the hand-written G1 map
+// (scripts/retarget_goals.sh prints all arm clips; before the head moved off the waist link the
+// derived map was 1.69x on this clip).
+TEST(RetargetCli, Hdm05AutoMapTracksWithinOneAndAHalfOfTheAuthoredMap) {
+  STICKBOT_REQUIRE_SHARED(shared);
+  const std::string S = shared + "/data/hdm05";
+  const std::string base = "retarget --input " + S + "/amc/HDM_bd_grabHighR_001_120.amc --asf " + S + "/asf/HDM_bd.asf --robot g1 --json";
+  const CliRun a = run_stickbot(base);
+  const CliRun b = run_stickbot(base + " --auto-map");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  const json ma = json::parse(a.out), mb = json::parse(b.out);
+  EXPECT_LT(mb["keypoint_err_m_mean"].get<double>(), 1.5 * ma["keypoint_err_m_mean"].get<double>()) << ma.dump() << "\n" << mb.dump();
+  EXPECT_EQ(mb["limit_violations"], 0);
+  EXPECT_EQ(mb["velocity_violations"], 0);
+}
+
 TEST(RetargetCli, DatasetSequenceInput) {
   STICKBOT_REQUIRE_SHARED(shared);
   const std::string S = shared + "/data/hdm05", ds = scratch_dir() + "/two.h5";

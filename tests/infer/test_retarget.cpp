@@ -244,6 +244,30 @@ TEST(AutoMap, RealRobotsHaveTwoArms) {
   }
 }
 
+// The head keypoint must be a point that can follow a human head: above the shoulders at the
+// neutral pose (the G1 has no head joint, and its fallback head link is a waist link).
+TEST(AutoMap, HeadPointIsAboveTheShoulders) {
+  std::vector<RobotModel> robots;
+  robots.push_back(g1(false));
+  const std::string shared = stickbot::test::shared_dir();
+  if (!shared.empty())
+    for (const auto& r : stickbot::test::real_robots()) robots.push_back(load_urdf_file(shared + "/" + r.path));
+  for (const RobotModel& m : robots) {
+    SCOPED_TRACE(m.source);
+    const LimbDetection lb = detect_limbs(m);
+    const RetargetMap map = auto_map(m, lb);
+    RobotData d(m);
+    forward_kinematics(m, d, Pose{}, m.neutral_configuration());
+    const double shoulders = 0.5 * (d.link_pose[lb.left_arm.start].p + d.link_pose[lb.right_arm.start].p).z();
+    int head = -1;
+    for (size_t i = 0; i < map.positions.size(); ++i)
+      if (map.positions[i].human == "head") head = int(i);
+    ASSERT_GE(head, 0);
+    const MapPosition& p = map.positions[head];
+    EXPECT_GT(d.link_pose[m.require_link(p.link)].act(p.offset).z(), shoulders + 0.02) << p.link;
+  }
+}
+
 TEST(TrajectoryFiles, CsvRoundTripsThroughTheConfigurationReader) {
   const RobotModel m = g1(true);
   Trajectory tr;
