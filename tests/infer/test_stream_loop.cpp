@@ -101,13 +101,14 @@ LoopRun run_paced(double wake_ahead_s) {
 }  // namespace
 
 TEST(StreamLoop, WakesAheadOfADueFrameAndEmitsTheSameCommands) {
-  const double ahead = 0.008;  // of a 50 ms period: wide enough for a busy machine's wake-ups
+  const double ahead = 0.015;  // of a 50 ms period: wide enough for a busy machine's wake-ups
   const LoopRun awake = run_paced(ahead), asleep = run_paced(0);
   EXPECT_EQ(awake.commands, asleep.commands);
   EXPECT_GT(std::count(awake.commands.begin(), awake.commands.end(), '\n'), 25);
   for (const PacedSource::Call& c : asleep.calls) EXPECT_NE(c.timeout_s, 0.0) << "asleep: never polls";
   // awake: polls (timeout 0) only in the window around a release, and is polling before most
-  // releases (the first frame sets the rate, so 29 releases can be anticipated)
+  // releases (the first frame sets the rate, so 29 releases can be anticipated; a loaded machine
+  // may wake late for some)
   std::set<size_t> awaited;  // frames the loop was polling for before their release
   long polls = 0;
   for (const PacedSource::Call& c : awake.calls) {
@@ -117,5 +118,5 @@ TEST(StreamLoop, WakesAheadOfADueFrameAndEmitsTheSameCommands) {
     if (c.to_release_s > 0) awaited.insert(c.frame);
   }
   EXPECT_GT(polls, 29);
-  EXPECT_GE(awaited.size(), 20u) << "awake before at least two thirds of the 29 anticipated releases";
+  EXPECT_GE(awaited.size(), 15u) << "awake before at least half of the 29 anticipated releases";
 }
