@@ -67,6 +67,31 @@ void to_half(const float* src, Index n, uint16_t* dst) {
 
 namespace {
 
+#ifdef __AVX512F__
+// y(i .. i+16, k) += W(i .. i+16, sweep) x(sweep, k) for a sweep's 8 weight columns at w, x at
+// the sweep's first column; Masked: only the rows in m (AVX-512 BW + VL).
+template <int N, bool Masked>
+inline void rows16(const uint16_t* w, Index rows, Index i, const float* x, Index ldx, float* y, Index ldy, __mmask16 m) {
+  constexpr Index kSweep = 8;
+  __m512 wc[kSweep];
+  for (Index c = 0; c < kSweep; ++c) {
+    const uint16_t* p = w + c * rows + i;
+    if constexpr (Masked) wc[c] = _mm512_cvtph_ps(_mm256_maskz_loadu_epi16(m, p));
+    else wc[c] = _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+  }
+  for (int k = 0; k < N; ++k) {
+    const float* xk = x + k * ldx;
+    float* yk = y + k * ldy + i;
+    __m512 acc;
+    if constexpr (Masked) acc = _mm512_maskz_loadu_ps(m, yk);
+    else acc = _mm512_loadu_ps(yk);
+    for (Index c = 0; c < kSweep; ++c) acc = _mm512_fmadd_ps(wc[c], _mm512_set1_ps(xk[c]), acc);
+    if constexpr (Masked) _mm512_mask_storeu_ps(yk, m, acc);
+    else _mm512_storeu_ps(yk, acc);
+  }
+}
+#endif
+
 // y(:, k) += W(:, j) x(j, k) over all j, N columns of x at once. Eight weight columns per sweep
 // over y (16 rows per vector with AVX-512, else 8): eight sequential read streams keep the
 // memory system busy when W comes from DRAM,
@@ -81,30 +106,10 @@ void gemv_accumulate(const uint16_t* W, Index rows, Index cols, const float* x, 
     const uint16_t* w = W + j * rows;
     Index i = 0;
 #ifdef __AVX512F__
-    for (; i + 16 <= rows; i += 16) {  // 16 rows per vector: half the instructions per weight
-      __m512 wc[kSweep];
-      for (Index c = 0; c < kSweep; ++c)
-        wc[c] = _mm512_cvtph_ps(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + c * rows + i)));
-      for (int k = 0; k < N; ++k) {
-        const float* xk = x + k * ldx + j;
-        float* yk = y + k * ldy + i;
-        __m512 acc = _mm512_loadu_ps(yk);
-        for (Index c = 0; c < kSweep; ++c) acc = _mm512_fmadd_ps(wc[c], _mm512_set1_ps(xk[c]), acc);
-        _mm512_storeu_ps(yk, acc);
-      }
-    }
+    for (; i + 16 <= rows; i += 16) rows16<N, false>(w, rows, i, x + j, ldx, y, ldy, 0);  // half the instructions per weight
 #if defined(__AVX512BW__) && defined(__AVX512VL__)
     if (i < rows) {  // the last rows % 16 under a mask (a lifting net's 69 outputs: 5 rows)
-      const __mmask16 m = __mmask16((1u << (rows - i)) - 1);
-      __m512 wc[kSweep];
-      for (Index c = 0; c < kSweep; ++c) wc[c] = _mm512_cvtph_ps(_mm256_maskz_loadu_epi16(m, w + c * rows + i));
-      for (int k = 0; k < N; ++k) {
-        const float* xk = x + k * ldx + j;
-        float* yk = y + k * ldy + i;
-        __m512 acc = _mm512_maskz_loadu_ps(m, yk);
-        for (Index c = 0; c < kSweep; ++c) acc = _mm512_fmadd_ps(wc[c], _mm512_set1_ps(xk[c]), acc);
-        _mm512_mask_storeu_ps(yk, m, acc);
-      }
+      rows16<N, true>(w, rows, i, x + j, ldx, y, ldy, __mmask16((1u << (rows - i)) - 1));
       continue;
     }
 #endif
