@@ -2,6 +2,8 @@
 
 #include <cassert>
 
+#include "infer/kinematics/jacobian.h"
+
 namespace stickbot::infer {
 
 void center_of_mass(const RobotModel& model, RobotData& data) {
@@ -26,16 +28,7 @@ void com_jacobian(const RobotModel& model, const RobotData& data, Eigen::Ref<Eig
   const double M = data.subtree_mass[0];
   if (M <= 0) return;
   const int b = model.base_dofs();
-  if (b) {
-    const Eigen::Vector3d r = data.com - data.link_pose[0].p;
-    J.block<3, 3>(0, 0).setIdentity();
-    J(0, 4) = r.z();
-    J(0, 5) = -r.y();
-    J(1, 3) = -r.z();
-    J(1, 5) = r.x();
-    J(2, 3) = r.y();
-    J(2, 4) = -r.x();
-  }
+  if (b) floating_base_columns(data.com, data.link_pose[0].p, false, J);  // the CoM moves with the base as a point
   for (int i = 1; i < int(model.links.size()); ++i) {
     const Link& l = model.links[i];
     if (l.q_index < 0 || data.subtree_mass[i] <= 0) continue;

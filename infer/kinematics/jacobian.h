@@ -32,6 +32,10 @@ void point_jacobian(const RobotModel& model, const RobotData& data, int link, co
 void frame_jacobian(const RobotModel& model, const RobotData& data, int link, const Eigen::Vector3d& local_point,
                     Eigen::Ref<Eigen::MatrixXd> J);
 
+// The floating base's 6 columns (J.leftCols(6), overwritten) of the Jacobian of world point x
+// with the root at p0: rows 0-2 linear, rows 3-5 angular when `angular` (J has 6 rows then).
+void floating_base_columns(const Eigen::Vector3d& x, const Eigen::Vector3d& p0, bool angular, Eigen::Ref<Eigen::MatrixXd> J);
+
 struct CompactJacobian {
   explicit CompactJacobian(const RobotModel& model) : index(model.nv(), -1), J(6, model.nv()) {}
   int cols = 0;
