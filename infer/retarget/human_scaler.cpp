@@ -241,14 +241,10 @@ void HumanScaler::calibrate(const Eigen::Vector3d* k) {
     Eigen::Vector3d root;
     targets(k, nullptr, work_pos_.data(), work_dir_.data(), root);
     double shift = -1e9;
-    for (const MapContact& c : map_.contacts)
-      for (int i = 0; i < P; ++i) {
-        if (pos_keypoint_[i] < 0 || map_.positions[i].link_index != c.link_index ||
-            std::find(c.human.begin(), c.human.end(), map_.positions[i].human) == c.human.end())
-          continue;
-        shift = std::max(shift, robot_point_[i].z() - work_pos_[i].z());
-        break;
-      }
+    for (size_t c = 0; c < map_.contacts.size(); ++c) {
+      const int i = contact_position(map_, c, [&](int p) { return pos_keypoint_[p] >= 0; });
+      if (i >= 0) shift = std::max(shift, robot_point_[i].z() - work_pos_[i].z());
+    }
     if (shift > -1e8) root_shift_ = shift;
   }
 }

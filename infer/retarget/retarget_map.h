@@ -14,6 +14,8 @@
 // Errors: std::invalid_argument "FILE: positions[3].link: 'x' is not a link of robot 'g1'".
 #pragma once
 
+#include <algorithm>
+
 #include <Eigen/Core>
 #include <map>
 #include <nlohmann/json_fwd.hpp>
@@ -98,6 +100,19 @@ struct RetargetMap {
 
 RetargetMap parse_map(const nlohmann::json& j, const std::string& source);
 RetargetMap load_map_file(const std::string& path);
+
+// The first position of a bound map on contact c's link that is one of the contact's foot
+// keypoints and passes accept(i) (its foot target: touchdown anchoring, feet calibration); -1
+// when there is none.
+template <class Accept>
+int contact_position(const RetargetMap& map, size_t c, Accept accept) {
+  const MapContact& mc = map.contacts[c];
+  for (size_t i = 0; i < map.positions.size(); ++i)
+    if (map.positions[i].link_index == mc.link_index &&
+        std::find(mc.human.begin(), mc.human.end(), map.positions[i].human) != mc.human.end() && accept(int(i)))
+      return int(i);
+  return -1;
+}
 
 // The canonical parent of a canonical keypoint name for per-limb scaling ("" for the root or
 // unknown names).

@@ -94,12 +94,7 @@ Retargeter::Retargeter(const RobotModel& model, const RetargetMap& map, const st
   dir_targets_.assign(map.directions.size(), Eigen::Vector3d::Zero());
   prev_foot_.assign(map.contacts.size(), Eigen::Vector3d::Zero());
   foot_ref_z_.assign(map.contacts.size(), 0.0);
-  contact_position_.assign(map.contacts.size(), -1);
-  for (size_t c = 0; c < map.contacts.size(); ++c)
-    for (size_t i = 0; i < map.positions.size() && contact_position_[c] < 0; ++i)
-      if (map.positions[i].link_index == map.contacts[c].link_index &&
-          std::find(map.contacts[c].human.begin(), map.contacts[c].human.end(), map.positions[i].human) != map.contacts[c].human.end())
-        contact_position_[c] = int(i);
+  for (size_t c = 0; c < map.contacts.size(); ++c) contact_position_.push_back(contact_position(map, c, [](int) { return true; }));
 }
 
 void Retargeter::calibrate(const Eigen::Vector3d* k) {
