@@ -29,6 +29,7 @@ struct RetargetCliOptions {
   bool auto_map = false, offline = false, json = false, no_balance = false;
   double fps = 30, input_fps = 120, balance_weight = -1, lift_lookahead = -1;
   int calib_frame = 0;
+  RetargetOptions offline_defaults;  // the --offline-* values
 };
 
 std::string extension(const std::string& p) {
@@ -79,6 +80,11 @@ void run(const RetargetCliOptions& o) {
   ro.fps = o.fps;
   ro.calibration_frame = o.calib_frame;
   ro.offline = o.offline;
+  ro.offline_iterations = o.offline_defaults.offline_iterations;
+  ro.offline_velocity_weight = o.offline_defaults.offline_velocity_weight;
+  ro.offline_acceleration_weight = o.offline_defaults.offline_acceleration_weight;
+  ro.offline_jerk_weight = o.offline_defaults.offline_jerk_weight;
+  ro.offline_velocity_limit_weight = o.offline_defaults.offline_velocity_limit_weight;
   if (o.lift_lookahead >= 0) ro.lift_lookahead_s = o.lift_lookahead;
   const RetargetResult res = retarget_sequence(model, map, motion, ro);
   // the task layout for metrics (same as the solver's)
@@ -110,6 +116,25 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_option("--map", o->map, "retargeting map JSON (default: models/retarget/<robot>.map.json)");
   cmd->add_flag("--auto-map", o->auto_map, "derive the map from the robot's kinematic tree");
   cmd->add_flag("--offline", o->offline, "refine the whole sequence at once (smoother; CHOLMOD)");
+  RetargetOptions& od = o->offline_defaults;
+  cmd->add_option("--offline-iterations", od.offline_iterations, "Gauss-Newton iterations of --offline")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  struct Weight {
+    const char* flag;
+    double RetargetOptions::*field;
+    const char* help;
+  };
+  const Weight weights[] = {
+      {"--offline-velocity-weight", &RetargetOptions::offline_velocity_weight,
+       "--offline cost weight of |x_t - x_{t-1}|^2, per (rad/frame)^2"},
+      {"--offline-acceleration-weight", &RetargetOptions::offline_acceleration_weight,
+       "--offline cost weight of the second difference squared, per (rad/frame^2)^2"},
+      {"--offline-jerk-weight", &RetargetOptions::offline_jerk_weight,
+       "--offline cost weight of the third difference (jerk) squared, per (rad/frame^3)^2"},
+      {"--offline-velocity-limit-weight", &RetargetOptions::offline_velocity_limit_weight,
+       "--offline penalty weight of a joint step beyond its velocity limit, per (rad/frame)^2 (the result is clipped to "
+       "the limits anyway)"}};
+  for (const Weight& w : weights) cmd->add_option(w.flag, od.*w.field, w.help)->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd->add_option("--fps", o->fps, "output frame rate")->check(CLI::PositiveNumber);
   cmd->add_option("--input-fps", o->input_fps, "frame rate of AMC clips (HDM05: 120)")->check(CLI::PositiveNumber);
   cmd->add_option("--calib-frame", o->calib_frame, "frame (at --fps) used for scaling calibration");

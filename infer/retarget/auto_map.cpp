@@ -225,12 +225,17 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
           sole_z = std::min(sole_z, (d.link_pose[l.end].R.transpose() * (d.link_pose[k].p - d.link_pose[l.end].p)).z());
       const Eigen::Vector3d down = d.link_pose[l.end].R.transpose() * Eigen::Vector3d(0, 0, sole_z);
       const double foot = 0.25 * l.length;
-      MapContact c;
-      c.link = m.links[l.end].name;
-      c.human = {std::string(side[s]) + "ankle", std::string(side[s]) + "toe"};
-      for (double x : {-0.3 * foot, 0.6 * foot})
-        for (double y : {-0.15 * foot, 0.15 * foot}) c.sole.push_back(down + d.link_pose[l.end].R.transpose() * Eigen::Vector3d(x, y, 0));
-      map.contacts.push_back(c);
+      // heel and toe parts, each down with its own keypoint (infer/retarget/retargeter.h)
+      const char* part[2] = {"ankle", "toe"};
+      const double part_x[2] = {-0.3 * foot, 0.6 * foot};
+      for (int p = 0; p < 2; ++p) {
+        MapContact c;
+        c.link = m.links[l.end].name;
+        c.human = {std::string(side[s]) + part[p]};
+        for (double y : {-0.15 * foot, 0.15 * foot})
+          c.sole.push_back(down + d.link_pose[l.end].R.transpose() * Eigen::Vector3d(part_x[p], y, 0));
+        map.contacts.push_back(c);
+      }
     }
     MapDirection lat;
     lat.name = "pelvis_lateral";
@@ -241,6 +246,8 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
     lat.weight = 0.3;
     map.directions.push_back(lat);
     map.balance = true;
+    map.touchdown_distance = 0.3;
+    map.lift_debounce_s = 0.1;
   }
   return map;
 }

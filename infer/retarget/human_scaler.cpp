@@ -92,8 +92,14 @@ HumanScaler::HumanScaler(const RobotModel& model, const RetargetMap& map, const 
     contact_kp_.emplace_back();
     for (const std::string& h : map.contacts[c].human)
       if (find(h) >= 0) contact_kp_.back().push_back(find(h));
-    if (contact_kp_.back().empty())
-      require(map.contacts[c].human[0], "contacts[" + std::to_string(c) + "]");
+  }
+  // A part of a split foot (several contacts on one link) whose keypoints the input lacks (a toe
+  // part without toe points) follows the foot's other parts: the foot is then one contact again.
+  for (size_t c = 0; c < map.contacts.size(); ++c) {
+    if (!contact_kp_[c].empty()) continue;
+    for (size_t o = 0; o < map.contacts.size() && contact_kp_[c].empty(); ++o)
+      if (o != c && map.contacts[o].link_index == map.contacts[c].link_index) contact_kp_[c] = contact_kp_[o];
+    if (contact_kp_[c].empty()) require(map.contacts[c].human[0], "contacts[" + std::to_string(c) + "]");
   }
   scale_.assign(P, 1.0);
   work_.assign(P, Eigen::Vector3d::Zero());

@@ -194,6 +194,7 @@ RetargetMap parse_map(const json& j, const std::string& source) {
     m.contact_height = num(b, "contact_height", m.contact_height, source, "balance");
     m.contact_speed = num(b, "contact_speed", m.contact_speed, source, "balance");
     m.touchdown_distance = num(b, "touchdown_distance", m.touchdown_distance, source, "balance");
+    m.lift_debounce_s = num(b, "lift_debounce_s", m.lift_debounce_s, source, "balance");
   }
   if (j.contains("ik")) {
     const json& k = j["ik"];
@@ -270,7 +271,8 @@ nlohmann::json RetargetMap::to_json() const {
   j["locked"] = locked;
   j["posture"] = {{"weight", posture_weight}, {"joints", posture}};
   j["balance"] = {{"enabled", balance}, {"inscribed_circle", inscribed_circle}, {"margin", balance_margin}, {"weight", balance_weight},
-                  {"contact_height", contact_height}, {"contact_speed", contact_speed}, {"touchdown_distance", touchdown_distance}};
+                  {"contact_height", contact_height}, {"contact_speed", contact_speed}, {"touchdown_distance", touchdown_distance},
+                  {"lift_debounce_s", lift_debounce_s}};
   j["ik"] = {{"temporal_weight", temporal_weight}, {"damping", damping}, {"iterations", iterations}};
   return j;
 }

@@ -80,11 +80,14 @@ struct RetargetMap {
   double balance_weight = 1e3;   // CoM pull when outside (contacts: 1e6, keypoints ~1)
   double contact_height = 0.03;   // m above the foot keypoint's lowest height (human scale)
   double contact_speed = 0.35;    // m/s horizontal
-  // > 0: a foot the human has put down becomes a robot contact (anchored, part of the support
-  // polygon) only once the robot's foot is within this horizontal distance (m) of its target, so
-  // a foot that lags in the swing lands where the human's foot is instead of being held behind
-  // it for the whole stance (0: contact as soon as the human's foot is down).
+  // > 0: a foot the human puts down is anchored where the human's (scaled) foot is: the robot's
+  // sole as it is, moved horizontally towards the foot target by at most this distance (m), so
+  // a foot that lagged in the swing lands near the human's foot instead of being held behind it
+  // for the whole stance (0: anchored where the robot's foot is).
   double touchdown_distance = 0;
+  // A robot foot in contact lifts only once the human's foot has been up for longer than this (s):
+  // the contact rule flickers on noisy mocap feet, and each flicker drops a support.
+  double lift_debounce_s = 0;
   // Floating base: lower/raise the root so the calibration frame's scaled feet stand on the
   // floor (infer/retarget/human_scaler.h).
   bool calibrate_feet = true;

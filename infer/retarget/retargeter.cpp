@@ -93,6 +93,9 @@ Retargeter::Retargeter(const RobotModel& model, const RetargetMap& map, const st
   pos_targets_.assign(map.positions.size(), Eigen::Vector3d::Zero());
   dir_targets_.assign(map.directions.size(), Eigen::Vector3d::Zero());
   prev_foot_.assign(map.contacts.size(), Eigen::Vector3d::Zero());
+  human_down_.assign(map.contacts.size(), 0);
+  up_frames_.assign(map.contacts.size(), 0);
+  debounce_frames_ = int(std::lround(map.lift_debounce_s * fps));
   foot_ref_z_.assign(map.contacts.size(), 0.0);
   for (size_t c = 0; c < map.contacts.size(); ++c) contact_position_.push_back(contact_position(map, c, [](int) { return true; }));
 }
@@ -107,7 +110,8 @@ void Retargeter::calibrate(const Eigen::Vector3d* k) {
   }
   have_prev_ = false;
   solver_.reset();
-  for (ContactTask& c : tasks_.contacts) c.anchored = false;
+  for (ContactTask& c : tasks_.contacts) c.anchored = c.in_contact = false;
+  std::fill(up_frames_.begin(), up_frames_.end(), 0);
 }
 
 IkState Retargeter::initial_state() const {
@@ -142,6 +146,20 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
   return step(k, twists, state, nullptr);
 }
 
+// A map may split a foot into parts (contacts on the same link: heel and toe), each down when
+// its own keypoint is, so a raised heel follows the human. Standing on one foot, though, the
+// foot is flat: a part alone is a segment, no polygon for the CoM to be inside of.
+void Retargeter::flat_single_support() {
+  int feet = 0, link = -1;
+  for (size_t c = 0; c < tasks_.contacts.size(); ++c) {
+    if (!human_down_[c] || tasks_.contacts[c].link == link) continue;
+    if (feet++ == 0) link = tasks_.contacts[c].link;
+  }
+  if (feet != 1) return;
+  for (size_t c = 0; c < tasks_.contacts.size(); ++c)
+    if (tasks_.contacts[c].link == link) human_down_[c] = 1;
+}
+
 IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkState& state, const double* support) {
   scaler_.targets(k, twists, pos_targets_.data(), dir_targets_.data(), root_target_);
   for (size_t i = 0; i < pos_targets_.size(); ++i) {
@@ -165,7 +183,11 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
     // horizontally by the foot target's offset (at most touchdown_distance), flat on the floor.
     const int pi = contact_position_[c];
     ContactTask& ct = tasks_.contacts[c];
-    if (down && have_prev_ && map_.touchdown_distance > 0 && !ct.anchored && pi >= 0 && tasks_.positions[pi].active) {
+    // A part of a foot whose other part is held lands where the foot is (the anchors of one foot
+    // must stay rigidly consistent).
+    bool foot_held = false;
+    for (const ContactTask& o : tasks_.contacts) foot_held |= &o != &ct && o.link == ct.link && o.in_contact && o.anchored;
+    if (down && have_prev_ && map_.touchdown_distance > 0 && !ct.anchored && !foot_held && pi >= 0 && tasks_.positions[pi].active) {
       const PositionTask& p = tasks_.positions[pi];
       const Pose& foot = solver_.data().link_pose[p.link];
       Eigen::Vector2d shift = (p.target - foot.act(p.local)).head<2>();
@@ -177,7 +199,15 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
       }
       ct.anchored = true;
     }
-    tasks_.contacts[c].in_contact = down;
+    // Debounce: a robot foot in contact lifts once the human's has been up for longer than
+    // lift_debounce_s: the contact rule flickers on noisy mocap feet, and every flicker drops a
+    // support (a frame or two of lag at lift-off is the price).
+    up_frames_[c] = down ? 0 : up_frames_[c] + 1;
+    human_down_[c] = down || (ct.in_contact && up_frames_[c] <= debounce_frames_);
+  }
+  flat_single_support();
+  for (size_t c = 0; c < tasks_.contacts.size(); ++c) {
+    tasks_.contacts[c].in_contact = human_down_[c];
     tasks_.contacts[c].support = support ? support[c] : 1.0;
   }
   have_prev_ = true;
@@ -274,6 +304,8 @@ RetargetResult retarget_sequence(const RobotModel& model, const RetargetMap& map
     os.iterations = options.offline_iterations;
     os.velocity_weight = options.offline_velocity_weight;
     os.acceleration_weight = options.offline_acceleration_weight;
+    os.jerk_weight = options.offline_jerk_weight;
+    os.velocity_limit_weight = options.offline_velocity_limit_weight;
     os.dt = 1.0 / options.fps;
     os.posture_weight = m.posture_weight;
     os.balance = m.balance;

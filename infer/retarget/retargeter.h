@@ -5,13 +5,16 @@
 // then step() per frame with that frame's keypoints (names order, metres, z up) and twists
 // (radians or nullptr). step() builds the IK tasks (scaled position targets, direction targets,
 // foot contacts detected from the human feet's height and speed) and runs IkSolver warm-started
-// from `state`; it does not allocate.
+// from `state`; it does not allocate. Contacts: a robot foot lifts only after the human's has been
+// up for the map's lift_debounce_s; a map may split a foot into parts (several contacts on one
+// link, e.g. heel and toe, each with its own keypoint) so a raised heel follows the human, but a
+// foot that stands alone is flat (all its parts down).
 //
 // step() with a `support` array (one value in [0, 1] per map contact, or nullptr = all 1) tells
 // the balance constraint how much each foot in contact still supports: a caller that can look
 // ahead (a buffered runtime, retarget_sequence) lowers it to 0 over the frames before the foot
-// lifts, so the CoM is over the other foot when it does. detect_contacts() is step()'s foot
-// contact rule alone, for such a look-ahead.
+// lifts, so the CoM is over the other foot when it does. detect_contacts() is step()'s per-frame
+// foot contact rule (before the debounce and the flat single support), for such a look-ahead.
 //
 // retarget_sequence() runs a whole HumanMotion (validated, resampled to options.fps) and, with
 // options.offline, refines it with the whole-sequence solve (infer/ik/offline_solver.h).
@@ -32,8 +35,12 @@ struct RetargetOptions {
   int calibration_frame = 0;
   bool offline = false;
   int offline_iterations = 10;
-  double offline_velocity_weight = 0.01;   // per (rad/frame)^2
+  // Offline smoothing weights: on 15 HDM05 clips to the G1 they lower the mean joint jerk
+  // 2.8-6.4x against per-frame solving at <= +7% keypoint error (scripts/retarget_goals.sh).
+  double offline_velocity_weight = 0.01;       // per (rad/frame)^2
   double offline_acceleration_weight = 0.003;  // per (rad/frame^2)^2
+  double offline_jerk_weight = 0.07;           // per (rad/frame^3)^2
+  double offline_velocity_limit_weight = 10;   // per (rad/frame)^2 beyond the velocity limit
   bool balance_override = false, balance = false;  // override the map's balance setting
   double lift_lookahead_s = 0;  // weight shifted off a foot over this long before it lifts (0: off; HDM05: costs tracking, see retargeter.h)
 };
@@ -68,6 +75,10 @@ class Retargeter {
   Eigen::Vector3d foot_centre(const Eigen::Vector3d* keypoints, size_t contact, double& lowest) const;
   std::vector<Eigen::Vector3d> pos_targets_, dir_targets_, prev_foot_;
   std::vector<double> foot_ref_z_;
+  void flat_single_support();
+  std::vector<char> human_down_;  // per contact: the human's foot is down this frame
+  std::vector<int> up_frames_;    // per contact: frames the human's foot has been up
+  int debounce_frames_ = 0;
   std::vector<int> contact_position_;  // per contact: the map position on its link (its touchdown target), -1 = none
   Eigen::Vector3d root_target_ = Eigen::Vector3d::Zero();
   int root_task_ = -1;

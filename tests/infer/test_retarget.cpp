@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "infer/ik/offline_solver.h"
 #include "infer/kinematics/forward_kinematics.h"
 #include "infer/retarget/auto_map.h"
 #include "infer/retarget/human_motion_io.h"
@@ -76,7 +77,7 @@ TEST(RetargetMap, ParsesAndBindsTheG1Map) {
   const RetargetMap map = g1_map(m);
   EXPECT_EQ(map.scaling, Scaling::PerLimb);
   EXPECT_GE(map.positions.size(), 15u);
-  EXPECT_EQ(map.contacts.size(), 2u);
+  EXPECT_EQ(map.contacts.size(), 4u);  // heel and toe parts of each foot
   EXPECT_TRUE(map.balance);
 }
 
@@ -175,6 +176,10 @@ TEST(Retarget, PerLimbScalingMakesALargerHumanReachable) {
   }
 }
 
+// Keypoint noise: the offline solve smooths it out. Its tracking error is scored against the
+// noise-free keypoints (the per-frame solve follows the noise, so against the noisy targets any
+// smoothing looks worse): offline must be smoother and no further from the truth. Frame 0 (the
+// calibration frame) is clean, so the clean run's targets are the truth of the noisy runs.
 TEST(Retarget, OfflineSmoothsNoisyInputAtSimilarError) {
   const RobotModel m = g1(true);
   RetargetMap map = g1_map(m);
@@ -182,19 +187,103 @@ TEST(Retarget, OfflineSmoothsNoisyInputAtSimilarError) {
   // contact handling, not the smoothing
   map.contacts.clear();
   map.balance = false;
-  HumanMotion h = human_from_robot(m, map, 90, 0.25);
+  const HumanMotion clean = human_from_robot(m, map, 90, 0.25);
+  HumanMotion h = clean;
   std::mt19937 rng(4);
   std::normal_distribution<double> n(0, 0.01);
-  for (auto& p : h.positions) p += Eigen::Vector3d(n(rng), n(rng), n(rng));
+  for (size_t i = h.names.size(); i < h.positions.size(); ++i) h.positions[i] += Eigen::Vector3d(n(rng), n(rng), n(rng));
   RetargetOptions o;
+  const RetargetResult truth = retarget_sequence(m, map, clean, o);
   const RetargetResult a = retarget_sequence(m, map, h, o);
   o.offline = true;
   const RetargetResult b = retarget_sequence(m, map, h, o);
   Retargeter layout(m, map, h.names, h.twist_names, 30);
+  const auto ma = compute_metrics(m, layout.tasks(), truth.record, a.trajectory, a.seconds);
+  const auto mb = compute_metrics(m, layout.tasks(), truth.record, b.trajectory, b.seconds);
+  const auto noisy = compute_metrics(m, layout.tasks(), a.record, a.trajectory, a.seconds);
+  EXPECT_LT(mb["jerk_mean"].get<double>(), 0.5 * ma["jerk_mean"].get<double>()) << ma.dump() << "\n" << mb.dump();
+  EXPECT_LT(mb["keypoint_err_m_mean"].get<double>(), ma["keypoint_err_m_mean"].get<double>()) << ma.dump() << "\n" << mb.dump();
+  // the noise is what the per-frame solve tracks: it is further from the truth than from its targets
+  EXPECT_GT(ma["keypoint_err_m_mean"].get<double>(), noisy["keypoint_err_m_mean"].get<double>());
+  EXPECT_EQ(mb["limit_violations"].get<long>(), 0);
+  EXPECT_EQ(mb["velocity_violations"].get<long>(), 0);
+}
+
+// The generic band assembly of the offline smoothness terms against the dense Hessian and
+// gradient of the same cost, by central differences (exact for a quadratic), on a tiny
+// sequence: entries w c_i c_j at (s+i, s+j), right-hand side -(1/2) gradient, nothing outside
+// the band, and the velocity / acceleration / jerk operators together.
+TEST(OfflineSolver, SmoothnessBandMatchesDenseFiniteDifferenceHessian) {
+  const int T = 7, nv = 2;
+  const std::vector<DifferenceOperator> ops = {{0.3, {-1, 1}}, {0.7, {1, -2, 1}}, {1.9, {-1, 3, -3, 1}}};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::VectorXd x(T * nv);
+  for (int i = 0; i < x.size(); ++i) x[i] = u(rng);
+  auto cost = [&](const Eigen::VectorXd& y) {
+    double c = 0;
+    for (const auto& op : ops)
+      for (int s = 0; s + int(op.c.size()) <= T; ++s) {
+        Eigen::VectorXd r = Eigen::VectorXd::Zero(nv);
+        for (size_t j = 0; j < op.c.size(); ++j) r += op.c[j] * y.segment((s + j) * nv, nv);
+        c += op.weight * r.squaredNorm();
+      }
+    return c;
+  };
+  const double h = 1e-3;
+  Eigen::MatrixXd Hd(T * nv, T * nv);
+  Eigen::VectorXd gd(T * nv);
+  for (int a = 0; a < T * nv; ++a) {
+    Eigen::VectorXd ea = Eigen::VectorXd::Zero(T * nv);
+    ea[a] = h;
+    gd[a] = (cost(x + ea) - cost(x - ea)) / (2 * h);
+    for (int b = 0; b < T * nv; ++b) {
+      Eigen::VectorXd eb = Eigen::VectorXd::Zero(T * nv);
+      eb[b] = h;
+      Hd(a, b) = (cost(x + ea + eb) - cost(x + ea - eb) - cost(x - ea + eb) + cost(x - ea - eb)) / (4 * h * h);
+    }
+  }
+  std::vector<Eigen::VectorXd> diff(T, Eigen::VectorXd::Zero(nv)), rhs(T, Eigen::VectorXd::Zero(nv));
+  for (int t = 1; t < T; ++t) diff[t] = x.segment(t * nv, nv) - x.segment((t - 1) * nv, nv);
+  std::vector<Eigen::MatrixXd> band(4, Eigen::MatrixXd::Zero(nv, T));
+  add_smoothness_terms(ops, diff, band, rhs);
+  // the normal equations are (1/2) of the cost's Hessian
+  for (int t = 0; t < T; ++t)
+    for (int o = 0; t + o < T; ++o)
+      for (int v = 0; v < nv; ++v)
+        for (int w = 0; w < nv; ++w) {
+          const double expect = 0.5 * Hd(t * nv + v, (t + o) * nv + w);
+          const double got = o < 4 && v == w ? band[o](v, t) : 0.0;
+          EXPECT_NEAR(got, expect, 1e-5) << "frames " << t << ", " << t + o << " variables " << v << ", " << w;
+        }
+  for (int t = 0; t < T; ++t)
+    for (int v = 0; v < nv; ++v) EXPECT_NEAR(rhs[t][v], -0.5 * gd[t * nv + v], 1e-6) << "frame " << t << " variable " << v;
+  // an operator wider than the band is refused
+  std::vector<Eigen::MatrixXd> narrow(2, Eigen::MatrixXd::Zero(nv, T));
+  EXPECT_THROW(add_smoothness_terms(ops, diff, narrow, rhs), std::invalid_argument);
+}
+
+// The offline solve on noisy input with and without its jerk term: the term must lower the
+// measured jerk, and the result keeps the hard limit and velocity guarantees.
+TEST(OfflineSolver, JerkWeightLowersJerk) {
+  const RobotModel m = g1(true);
+  RetargetMap map = g1_map(m);
+  map.contacts.clear();
+  map.balance = false;
+  HumanMotion h = human_from_robot(m, map, 60, 0.25);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0, 0.01);
+  for (auto& p : h.positions) p += Eigen::Vector3d(n(rng), n(rng), n(rng));
+  RetargetOptions o;
+  o.offline = true;
+  o.offline_jerk_weight = 0;
+  const RetargetResult a = retarget_sequence(m, map, h, o);
+  o.offline_jerk_weight = 0.07;
+  const RetargetResult b = retarget_sequence(m, map, h, o);
+  Retargeter layout(m, map, h.names, h.twist_names, 30);
   const auto ma = compute_metrics(m, layout.tasks(), a.record, a.trajectory, a.seconds);
   const auto mb = compute_metrics(m, layout.tasks(), b.record, b.trajectory, b.seconds);
-  EXPECT_LT(mb["jerk_mean"].get<double>(), 0.5 * ma["jerk_mean"].get<double>()) << ma.dump() << "\n" << mb.dump();
-  EXPECT_LT(mb["keypoint_err_m_mean"].get<double>(), 1.1 * ma["keypoint_err_m_mean"].get<double>());
+  EXPECT_LT(mb["jerk_mean"].get<double>(), 0.8 * ma["jerk_mean"].get<double>()) << ma.dump() << "\n" << mb.dump();
   EXPECT_EQ(mb["limit_violations"].get<long>(), 0);
   EXPECT_EQ(mb["velocity_violations"].get<long>(), 0);
 }
