@@ -240,7 +240,7 @@ TEST(RetargetCli, Hdm05FeetCalibrationLowersTheTrackingError) {
   ASSERT_TRUE(throw_bd.contains("per_keypoint_err_m")) << throw_bd.dump();
   EXPECT_LT(throw_bd["keypoint_err_m_mean"].get<double>(), 0.045) << throw_bd.dump();
   // the feet: a straight-legged robot left them ~6-10 cm from their targets on this clip. With
-  // heel/toe contacts and the lift debounce (stop 13) the clip's mean fell 5.2 -> 3.6 cm and
-  // l_ankle rose 5.2 -> 6.1 cm (not investigated).
+  // heel/toe contacts and the lift debounce (stop 13) the clip's mean fell 5.2 -> 3.7 cm and
+  // l_ankle rose 5.2 -> 6.3 cm (not investigated).
   EXPECT_LT(throw_bd["per_keypoint_err_m"]["l_ankle"].get<double>(), 0.065) << throw_bd.dump();
 }
