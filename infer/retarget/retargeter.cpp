@@ -150,12 +150,13 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
 // its own keypoint is, so a raised heel follows the human. Standing on one foot, though, the
 // foot is flat: a part alone is a segment, no polygon for the CoM to be inside of.
 void Retargeter::flat_single_support() {
-  int feet = 0, link = -1;
+  int link = -1;  // the one foot down, if only one is
   for (size_t c = 0; c < tasks_.contacts.size(); ++c) {
-    if (!human_down_[c] || tasks_.contacts[c].link == link) continue;
-    if (feet++ == 0) link = tasks_.contacts[c].link;
+    if (!human_down_[c]) continue;
+    if (link >= 0 && tasks_.contacts[c].link != link) return;  // two feet down
+    link = tasks_.contacts[c].link;
   }
-  if (feet != 1) return;
+  if (link < 0) return;
   for (size_t c = 0; c < tasks_.contacts.size(); ++c)
     if (tasks_.contacts[c].link == link) human_down_[c] = 1;
 }

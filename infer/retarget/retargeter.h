@@ -76,7 +76,7 @@ class Retargeter {
   std::vector<Eigen::Vector3d> pos_targets_, dir_targets_, prev_foot_;
   std::vector<double> foot_ref_z_;
   void flat_single_support();
-  std::vector<char> human_down_;  // per contact: the human's foot is down this frame
+  std::vector<char> human_down_;  // per contact, this frame: down (the human's rule, debounced, flat single support)
   std::vector<int> up_frames_;    // per contact: frames the human's foot has been up
   int debounce_frames_ = 0;
   std::vector<int> contact_position_;  // per contact: the map position on its link (its touchdown target), -1 = none
