@@ -64,7 +64,8 @@ nlohmann::json stones_architecture() {
     {"type":"linear","name":"out","out":8}]})");
 }
 
-// The STONES network (configs/stones.json): 2-frame windows of 72 inputs -> 8 angles.
+// The STONES paper network, as ../shared/bench/peer_torch.py builds it: 2-frame windows of 72
+// inputs -> 8 angles (configs/stones.json feeds the same layers 52 limb-frame features more).
 void bench_stones(const BenchNnOptions& o) {
   nn::Network<float> net(stones_architecture(), 0);
   const int threads = nn::threads();

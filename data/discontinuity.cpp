@@ -14,11 +14,44 @@ int JumpReport::total_jumps() const {
   return n;
 }
 
+namespace {
+
+// A half-turn step of limb l's raw twist from frame t-1 to t.
+bool half_turn_step(const Labels& L, int l, int t, double max_step, double tolerance) {
+  if (t < 1 || t >= L.frames) return false;
+  const double a = L.twist[size_t(t - 1) * kLimbs + l], b = L.twist[size_t(t) * kLimbs + l];
+  if (!std::isfinite(a) || !std::isfinite(b)) return false;
+  const double step = std::abs(wrap_angle(b - a));
+  return step > max_step && std::abs(step - kPi) < tolerance;
+}
+
+// Frames where upper arm and forearm of one side turn half a turn together (within a frame):
+// the solver trading the twist between them while the elbow passes straight. Positions do not
+// jump then, so neither label is a branch flip to undo: once the elbow bends again its hinge
+// plane fixes the upper arm's twist, and the raw labels agree with the joint positions.
+std::vector<uint8_t> arm_trades(const Labels& L, double max_step, double tolerance) {
+  const int T = L.frames;
+  std::vector<uint8_t> trade(size_t(T) * 2, 0);
+  for (int side = 0; side < 2; ++side)
+    for (int t = 1; t < T; ++t) {
+      if (!half_turn_step(L, side, t, max_step, tolerance)) continue;
+      for (int dt = -1; dt <= 1; ++dt)
+        if (half_turn_step(L, 2 + side, t + dt, max_step, tolerance)) {
+          trade[size_t(t) * 2 + side] = 1;
+          trade[size_t(t + dt) * 2 + side] = 1;
+        }
+    }
+  return trade;
+}
+
+}  // namespace
+
 JumpReport repair_discontinuities(Labels& L, double fps, const DiscontinuityOptions& o) {
   JumpReport rep;
   const int T = L.frames;
   const double max_step = o.max_speed / fps;
   const int half = std::max(1, int(std::lround(o.mask_seconds * fps)));
+  const std::vector<uint8_t> trade = arm_trades(L, max_step, o.flip_tolerance);
   for (int l = 0; l < kLimbs; ++l) {
     LimbJumps& J = rep.limbs[l];
     double shift = 0;          // current branch offset (0 or pi)
@@ -37,7 +70,11 @@ JumpReport repair_discontinuities(Labels& L, double fps, const DiscontinuityOpti
           ++J.jumps;
           J.frames.push_back(t);
           J.max_jump = std::max(J.max_jump, std::abs(raw_step));
-          if (o.repair && std::abs(std::abs(raw_step) - kPi) < o.flip_tolerance) {
+          const bool traded = l < 4 && trade[size_t(t) * 2 + size_t(l % 2)];
+          if (traded) {
+            ++J.trades;
+            unrepaired.push_back(t);  // masked around, not shifted
+          } else if (o.repair && std::abs(std::abs(raw_step) - kPi) < o.flip_tolerance) {
             shift = shift == 0 ? kPi : 0;
             ++J.flips_repaired;
           } else {

@@ -7,6 +7,10 @@
 //   (e.g. thigh twist + knee 360-theta): every later frame is shifted by pi until the flip back,
 //   and those frames get kMaskRepaired. Jumps that are not flips stay and mark the frames within
 //   mask_seconds around them (at least one frame each side) with kMaskJump.
+//   Twist trades: when the upper arm and the forearm of one side both turn half a turn at the
+//   same frame (+-1), the solver moved the twist from one to the other as the elbow passed
+//   straight (the arm total and the joint positions stay continuous). That is not a flip: no
+//   shift, the frames around get kMaskJump, and the report counts it in `trades`.
 //   Straight elbows: arm limbs whose elbow flexion < straight_elbow get kMaskSingular, because the
 //   solver's split of twist between upper arm and forearm is arbitrary there.
 //   NaN labels are skipped (and marked kMaskMissing). Results per limb go to the report.
@@ -20,8 +24,8 @@
 //   squared wrapped angles); a shift is taken only when it cuts that cost below
 //   branch_gain x the unshifted cost. (0,pi) is a hand flip (arm total twist changes by pi);
 //   (pi,pi) trades half a turn between upper arm and forearm (arm total unchanged) and is allowed
-//   only when the elbow is nearly straight for the whole clip (fewer than branch_min_bent_s
-//   seconds of flexion >= branch_bent), because a bent elbow fixes the upper arm's twist.
+//   only when the elbow is nearly straight for the whole clip (no frame, or fewer than
+//   branch_min_bent_s seconds, of flexion >= branch_bent), because a bent elbow fixes the upper arm's twist.
 //   Shifted frames get kMaskRepaired. make_sequence applies hand flips to the motion as well
 //   (the hand turned half a turn about the forearm), so keypoints, thumbs and labels agree.
 #pragma once
@@ -43,13 +47,16 @@ struct DiscontinuityOptions {
   bool repair = true;
   bool arm_branches = true;          // repair_arm_branches in make_sequence (when repair is on)
   double branch_gain = 0.5;          // a shift must cut the cost below this fraction
-  double branch_bent = 45 * 3.14159265358979323846 / 180;  // rad: elbow flexion that fixes the upper arm
-  double branch_min_bent_s = 0.1;    // seconds of bent elbow that forbid the (pi, pi) trade
+  // rad: elbow flexion that fixes the upper arm (= straight_elbow: every arm label the mask keeps
+  // has its upper-arm twist set by the hinge plane, to 2-6 deg on HDM05 even at 20-45 deg)
+  double branch_bent = 20 * 3.14159265358979323846 / 180;
+  double branch_min_bent_s = 0;      // seconds of bent elbow that forbid the (pi, pi) trade (0: one frame)
 };
 
 struct LimbJumps {
   int jumps = 0;          // detected
   int flips_repaired = 0; // of those, branch flips repaired
+  int trades = 0;         // of those, upper-arm / forearm twist trades (left, masked)
   int masked = 0;         // frames with kMaskJump
   double max_jump = 0;    // radians, largest |step|
   std::vector<int> frames;  // frame index of each detected jump

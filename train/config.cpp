@@ -1,5 +1,7 @@
 #include "train/config.h"
 
+#include "train/limb_features.h"
+
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -44,6 +46,9 @@ V get(const json& j, const char* key, V fallback, const std::string& origin) {
 
 std::string task_name(Task t) { return t == Task::Rot ? "rot" : t == Task::Rot2d ? "rot2d" : "lift"; }
 bool task_uses_cameras(Task t) { return t != Task::Rot; }
+long features_per_frame(const RunConfig& c, long dim) {
+  return (c.velocities ? 2 * dim : dim) + (c.limb_frames ? kLimbFeatures : 0);
+}
 
 RunConfig parse_run_config(const json& j, const std::string& origin) {
   only_keys(j, origin, "the config",
@@ -65,22 +70,27 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
   c.sincos = angles == "sincos";
   if (j.contains("inputs")) {
     const json& in = j.at("inputs");
-    only_keys(in, origin, "inputs", {"velocities", "root_relative_2d", "scale"});
+    only_keys(in, origin, "inputs", {"velocities", "root_relative_2d", "scale", "limb_frames"});
     c.velocities = get<bool>(in, "velocities", false, origin);
     c.root_relative_2d = get<bool>(in, "root_relative_2d", false, origin);
     c.scale = get<std::string>(in, "scale", "none", origin);
     if (c.scale != "none" && c.scale != "torso") bad(origin, "inputs.scale must be 'none' or 'torso'");
+    c.limb_frames = get<bool>(in, "limb_frames", false, origin);
+    if (c.limb_frames && c.task != Task::Rot) bad(origin, "inputs.limb_frames needs 3D keypoints (task rot)");
   }
   if (j.contains("mask")) {
     const json& m = j.at("mask");
-    only_keys(m, origin, "mask", {"jumps", "singular", "missing"});
+    only_keys(m, origin, "mask", {"jumps", "singular", "missing", "straight_total"});
     c.mask_jumps = get<bool>(m, "jumps", true, origin);
     c.mask_singular = get<bool>(m, "singular", false, origin);
     c.mask_missing = get<bool>(m, "missing", true, origin);
+    c.straight_total = get<bool>(m, "straight_total", false, origin);
+    if (c.straight_total && (!c.mask_singular || c.task == Task::Lift))
+      bad(origin, "mask.straight_total needs mask.singular and a rot or rot2d task");
   }
   if (j.contains("augment")) {
     const json& a = j.at("augment");
-    only_keys(a, origin, "augment", {"mirror", "scale", "noise", "yaw_deg"});
+    only_keys(a, origin, "augment", {"mirror", "scale", "noise", "yaw_deg", "twist_deg", "twist_p"});
     c.mirror = get<bool>(a, "mirror", false, origin);
     if (a.contains("scale")) {
       const auto s = get<std::vector<double>>(a, "scale", {}, origin);
@@ -91,6 +101,11 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
     c.noise = get<double>(a, "noise", 0.0, origin);
     c.yaw_deg = get<double>(a, "yaw_deg", 0.0, origin);
     if (c.noise < 0 || c.yaw_deg < 0) bad(origin, "augment.noise and augment.yaw_deg must be >= 0");
+    c.twist_deg = get<double>(a, "twist_deg", 0.0, origin);
+    c.twist_p = get<double>(a, "twist_p", 0.5, origin);
+    if (!(c.twist_deg >= 0 && c.twist_deg <= 180)) bad(origin, "augment.twist_deg must be in [0, 180]");
+    if (!(c.twist_p >= 0 && c.twist_p <= 1)) bad(origin, "augment.twist_p must be in [0, 1]");
+    if (c.twist_deg > 0 && c.task != Task::Rot) bad(origin, "augment.twist_deg needs 3D keypoints (task rot)");
   }
   if (!j.contains("network")) bad(origin, "needs \"network\"");
   c.network = j.at("network");
@@ -118,6 +133,7 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
     c.min_delta = get<double>(e, "min_delta", 0.0, origin);
   }
   c.normalise_outputs = get<bool>(j, "normalise_outputs", c.task == Task::Lift, origin);
+  if (c.straight_total && c.normalise_outputs) bad(origin, "mask.straight_total works on raw angle outputs (normalise_outputs false)");
   // The network must build (sizes are placeholders here; resolve_network fills the real ones,
   // so the placeholder input is the first layer's own "in" when it has one).
   try {
@@ -206,7 +222,7 @@ json resolve_network(const RunConfig& c, long in, long out) {
     else if ((*first)[key].is_number_integer() && (*first)[key].get<long>() != in)
       throw std::invalid_argument("the network's first layer takes " + std::to_string((*first)[key].get<long>()) +
                                   " inputs but the task gives " + std::to_string(in) +
-                                  " features per frame (keypoints x coordinates, doubled with velocities); "
+                                  " features per frame (keypoints x coordinates, doubled with velocities, plus limb-frame features); "
                                   "remove \"" + key + "\" to take the data's size");
   }
   return net;

@@ -12,12 +12,20 @@
 //             (predict sin and cos of each angle, MSE; decoded with atan2)
 //   "inputs": {"velocities": false (append x_t - x_{t-1}), "root_relative_2d": false (2D
 //             inputs minus the root keypoint; Martinez uses raw pixels), "scale": "none" |
-//             "torso" (3D inputs divided by the sequence's median torso length)}
+//             "torso" (3D inputs divided by the sequence's median torso length),
+//             "limb_frames": false (rot: append train/limb_features.h's 52 limb-frame
+//             directions and twist angles per frame; needs stick24 / Kinect v2 names)}
 //   "mask":   {"jumps": true (ignore label frames next to a discontinuity), "singular": false
-//             (ignore arm labels where the elbow is nearly straight), "missing": true}
+//             (ignore arm labels where the elbow is nearly straight), "missing": true,
+//             "straight_total": false (with "singular": there, train the arm total twist
+//             instead: upper arm + forearm against the label's sum, which stays well defined;
+//             train/samples.h supervise_straight_totals)}
 //   "augment": {"mirror": false (swap left/right; twists change sign), "scale": [1, 1]
 //             (random size factor), "noise": 0 (Gaussian, metres for 3D / pixels for 2D),
-//             "yaw_deg": 0 (random rotation about the vertical axis, 3D inputs)}
+//             "yaw_deg": 0 (random rotation about the vertical axis, 3D inputs),
+//             "twist_deg": 0 (rot: with probability "twist_p" (0.5) per sample, turn each upper
+//             arm, forearm and thigh about its long axis by a uniform angle in +-twist_deg and
+//             add it to the label, train/limb_features.h TwistChain)}
 //   "network": an nn/builder.h architecture; the outermost "in" and the last layer's
 //             "out": "auto" are filled in from the data. Or {"martinez": {"width": 1024,
 //             "blocks": 2, "dropout": 0.5, "max_norm": 1, "batchnorm": true}}.
@@ -44,11 +52,11 @@ struct RunConfig {
   Task task = Task::Rot;
   int window = 1;
   bool sincos = false;
-  bool velocities = false, root_relative_2d = false;
+  bool velocities = false, root_relative_2d = false, limb_frames = false;
   std::string scale = "none";
-  bool mask_jumps = true, mask_singular = false, mask_missing = true;
+  bool mask_jumps = true, mask_singular = false, mask_missing = true, straight_total = false;
   bool mirror = false;
-  double scale_min = 1, scale_max = 1, noise = 0, yaw_deg = 0;
+  double scale_min = 1, scale_max = 1, noise = 0, yaw_deg = 0, twist_deg = 0, twist_p = 0.5;
   nlohmann::json network;
   std::string loss;
   nn::OptimConfig optim;
@@ -67,6 +75,9 @@ RunConfig load_run_config(const std::string& path);  // a path, or a name in con
 nlohmann::json to_json(const RunConfig& c);
 
 std::string task_name(Task t);
+// Network inputs per frame for `dim` position values (K*3 or K*2): the positions, their
+// velocities when configured, the limb-frame features when configured.
+long features_per_frame(const RunConfig& c, long dim);
 bool task_uses_cameras(Task t);
 
 // The network architecture for `in` features per frame and `out` outputs.

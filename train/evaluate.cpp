@@ -142,11 +142,14 @@ json evaluate(const EvalOptions& o) {
       strata[bname] = per;
     }
     m["strata"] = strata;
-    // Arm total twist: upper arm + forearm, where the split between them is ill-defined.
-    json att = json::object(), att_ols = json::object();
+    // Arm total twist: upper arm + forearm, where the split between them is ill-defined; also
+    // per elbow-flexion bin, since below 20 deg only the total is defined.
+    json att = json::object(), att_ols = json::object(), att_strata = json::object();
     for (int side = 0; side < 2; ++side) {
       double se = 0, se_ols = 0;
       long n = 0;
+      std::vector<double> bin_se(bins.size(), 0.0);
+      std::vector<long> bin_n(bins.size(), 0);
       for (size_t i = 0; i < s.samples.size(); ++i) {
         const float t = s.arm_total_twist(side, s.samples[i]);
         if (!std::isfinite(t)) continue;
@@ -156,12 +159,19 @@ json evaluate(const EvalOptions& o) {
         se += e * e;
         se_ols += eo * eo;
         ++n;
+        const double fx = s.flexion(side, s.samples[i]) * kDeg;
+        for (size_t b = 0; b < bins.size(); ++b)
+          if (fx >= bins[b].second.first && fx < bins[b].second.second) bin_se[b] += e * e, ++bin_n[b];
       }
       const char* name = side == 0 ? "left" : "right";
       att[name] = n ? json(std::sqrt(se / double(n))) : json(nullptr);
       att_ols[name] = n ? json(std::sqrt(se_ols / double(n))) : json(nullptr);
+      for (size_t b = 0; b < bins.size(); ++b)
+        att_strata[bins[b].first][name] = {{"rmse_deg", bin_n[b] ? json(std::sqrt(bin_se[b] / double(bin_n[b]))) : json(nullptr)},
+                                           {"frames", bin_n[b]}};
     }
     m["arm_total_twist_rmse_deg"] = att;
+    m["arm_total_twist_strata"] = att_strata;
     m["baselines"]["ols"]["arm_total_twist_rmse_deg"] = att_ols;
     for (nn::Index i = 0; i < truth.cols(); ++i)
       for (nn::Index l = 0; l < truth.rows(); ++l)

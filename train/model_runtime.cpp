@@ -22,8 +22,10 @@ ModelRuntime ModelRuntime::load(const std::string& path) {
   m.sincos_ = cfg.sincos;
   m.velocities_ = cfg.velocities;
   m.root_relative_2d_ = cfg.root_relative_2d;
+  m.limb_frames_ = cfg.limb_frames;
   m.set_ = data::load_keypoint_set(meta.at("keypoint_set").get<std::string>());
   m.root_ = meta.value("root", m.set_.origin);
+  if (m.limb_frames_) m.limb_index_ = LimbFeatureIndex::from(m.set_);
   m.dim_ = m.keypoints() * (cfg.task == Task::Rot ? 3 : 2);
   m.norm_ = Normaliser::from_model(info, path);
   if (m.norm_.in_mean.size() != m.features_per_frame())
@@ -42,6 +44,7 @@ void ModelRuntime::input(const float* frame, const float* prev, float* out) cons
   for (int i = 0; i < dim_; ++i) out[i] = pos(frame, i);
   if (velocities_)
     for (int i = 0; i < dim_; ++i) out[dim_ + i] = out[i] - pos(prev ? prev : frame, i);
+  if (limb_frames_) limb_features(limb_index_, frame, out + (velocities_ ? 2 * dim_ : dim_));
   const int F = features_per_frame();
   for (int i = 0; i < F; ++i) {
     const float keep = norm_.in_keep.size() ? norm_.in_keep(i) : 1.f;

@@ -10,7 +10,8 @@
 //     rot2d, lift  2D keypoints in pixels, K x 2 (root-relative subtraction, when the model was
 //                  trained with it, happens here)
 //   input(frame, prev, out): the network input of one frame (features_per_frame values): the
-//   positions, plus their change from `prev` when the model uses velocities, z-scored.
+//   positions, plus their change from `prev` when the model uses velocities and the limb-frame
+//   features (train/limb_features.h) when it uses them, z-scored.
 //   decode(raw, out): de-normalises a network output; rot tasks give 8 twist angles (radians,
 //   limb order of data/keypoint_set.h), lift gives K x 3 root-relative camera-frame metres
 //   with the root joint (0, 0, 0) put back. Neither allocates.
@@ -23,6 +24,7 @@
 #include "data/keypoint_set.h"
 #include "nn/network.h"
 #include "train/config.h"
+#include "train/limb_features.h"
 #include "train/samples.h"
 
 namespace stickbot::train {
@@ -35,7 +37,7 @@ class ModelRuntime {
   int window() const { return window_; }
   int keypoints() const { return int(set_.keypoints.size()); }
   int dim() const { return dim_; }                       // position values per frame (K*3 or K*2)
-  int features_per_frame() const { return velocities_ ? 2 * dim_ : dim_; }
+  int features_per_frame() const { return (velocities_ ? 2 * dim_ : dim_) + (limb_frames_ ? kLimbFeatures : 0); }
   int outputs() const { return task_ == Task::Lift ? 3 * keypoints() : 8; }  // decoded values
   const data::KeypointSet& keypoint_set() const { return set_; }
   nn::Network<float>& network() { return *net_; }
@@ -50,7 +52,8 @@ class ModelRuntime {
  private:
   Task task_ = Task::Rot;
   int window_ = 1, dim_ = 0, root_ = -1, raw_outputs_ = 0;
-  bool sincos_ = false, velocities_ = false, root_relative_2d_ = false;
+  bool sincos_ = false, velocities_ = false, root_relative_2d_ = false, limb_frames_ = false;
+  LimbFeatureIndex limb_index_;
   data::KeypointSet set_;
   Normaliser norm_;
   std::unique_ptr<nn::Network<float>> net_;

@@ -195,7 +195,7 @@ TrainResult train_run(const TrainOptions& o) {
 
   const Augment aug = augment_from(cfg);
   std::vector<int64_t> order = tr.samples;
-  nn::Mat<float> xb, yb, wb;
+  nn::Mat<float> xb, yb, wb, totals;
   ProgressLine progress(!o.quiet);
   TrainResult res;
   res.metric = metric;
@@ -215,7 +215,9 @@ TrainResult train_run(const TrainOptions& o) {
     const auto e0 = clock_type::now();
     double loss_sum = 0;
     for (int64_t b = 0; b < steps_per_epoch; ++b) {
-      make_batch(tr, norm, order.data() + b * B, B, aug.any() ? &aug : nullptr, &rng, xb, yb, wb);
+      make_batch(tr, norm, order.data() + b * B, B, aug.any() ? &aug : nullptr, &rng, xb, yb, wb,
+                 cfg.straight_total ? &totals : nullptr);
+      if (cfg.straight_total) supervise_straight_totals(tr, net.forward(xb, nn::Mode::Infer, cfg.window), totals, yb, wb);
       double l;
       try {
         l = double(trainer.step(xb, yb, cfg.window, &wb));

@@ -59,6 +59,7 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
   s.window = cfg.window;
   s.sincos = cfg.sincos;
   s.velocities = cfg.velocities;
+  s.limb_frames = cfg.limb_frames;
   const bool cams = task_uses_cameras(cfg.task);
   const std::set<std::string> want(subjects.begin(), subjects.end());
   std::set<std::string> seen_subjects, all_subjects;
@@ -105,6 +106,8 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
   const int K = int(s.keypoint_names.size());
   if (s.set.size() != K) throw std::invalid_argument("keypoint set '" + set_name + "' in models/ does not match the dataset");
   s.root = s.set.origin;
+  if (s.limb_frames || cfg.twist_deg > 0) s.limb_index = LimbFeatureIndex::from(s.set);
+  if (cfg.twist_deg > 0) s.twist_chains = twist_chains(s.set, s.limb_index);
 
   // Streams and sizes.
   std::vector<Stream> streams;
@@ -126,6 +129,7 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
   s.twist.setConstant(kLimbs, angles ? F : 0, kNaN);
   s.flexion.setConstant(4, angles ? F : 0, kNaN);
   s.arm_total_twist.setConstant(2, angles ? F : 0, kNaN);
+  s.TW.setZero(2, cfg.straight_total ? F : 0);
   s.frame_stream.resize(size_t(F));
   s.frame_seq.resize(size_t(F));
   s.frame_index.resize(size_t(F));
@@ -177,6 +181,15 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
         }
         for (int i = 0; i < 4; ++i) s.flexion(i, g) = q.flexion[size_t(t) * 4 + i];
         for (int i = 0; i < 2; ++i) s.arm_total_twist(i, g) = q.arm_total_twist[size_t(t) * 2 + i];
+        if (cfg.straight_total)
+          for (int side = 0; side < 2; ++side) {
+            const uint8_t mu = q.twist_mask[size_t(t) * kLimbs + side], mf = q.twist_mask[size_t(t) * kLimbs + 2 + side];
+            const uint8_t bad = data::kMaskJump | data::kMaskMissing;
+            s.TW(side, g) = std::isfinite(s.arm_total_twist(side, g)) && (mu & data::kMaskSingular) &&
+                                    (mf & data::kMaskSingular) && !(mu & bad) && !(mf & bad)
+                                ? 1.f
+                                : 0.f;
+          }
       } else {
         const float* c3 = &q.cameras[size_t(st.cam)].keypoints3d_cam[size_t(t) * K * 3];
         std::vector<Eigen::Vector3d> frame(static_cast<size_t>(K));
@@ -217,6 +230,8 @@ Augment augment_from(const RunConfig& c) {
   a.scale_max = c.scale_max;
   a.noise = c.noise;
   a.yaw_rad = c.yaw_deg * M_PI / 180;
+  a.twist_rad = c.twist_deg * M_PI / 180;
+  a.twist_p = c.twist_p;
   return a;
 }
 
@@ -225,8 +240,9 @@ namespace {
 // Window features of sample frame g into column block xb (features x window), raw units.
 // Augmentation parameters are per sample: mirror, scale, yaw, noise from rng.
 struct SampleAug {
-  bool mirror = false;
+  bool mirror = false, twist = false;
   double scale = 1, cos_yaw = 1, sin_yaw = 0;
+  double turn[kLimbs] = {};  // twist augmentation per limb, radians
 };
 
 void frame_features(const SampleSet& s, int64_t frame, int64_t prev, const SampleAug& a, const Augment* aug,
@@ -261,11 +277,31 @@ void frame_features(const SampleSet& s, int64_t frame, int64_t prev, const Sampl
     }
   };
   write(frame, out);
+  if (a.twist)
+    for (const TwistChain& c : s.twist_chains) apply_twist(c, a.turn[c.limb], out);
   if (aug && aug->noise > 0)
     for (int i = 0; i < s.dim; ++i) out[i] += float(aug->noise * rng->normal());
   if (s.velocities) {
     write(prev, out + s.dim);
+    if (a.twist)
+      for (const TwistChain& c : s.twist_chains) apply_twist(c, a.turn[c.limb], out + s.dim);
     for (int i = 0; i < s.dim; ++i) out[s.dim + i] = out[i] - out[s.dim + i];
+  }
+  if (s.limb_frames) limb_features(s.limb_index, out, out + (s.velocities ? 2 * s.dim : s.dim));
+}
+
+// The twist augmentation's turns added to one sample's angle targets (after mirroring: the
+// positions were turned in the mirrored figure).
+void turn_targets(const SampleSet& s, const double* turn, float* y) {
+  for (int l = 0; l < kLimbs; ++l) {
+    if (turn[l] == 0) continue;
+    if (s.sincos) {
+      const double sn = y[2 * l], cs = y[2 * l + 1], c = std::cos(turn[l]), si = std::sin(turn[l]);
+      y[2 * l] = float(sn * c + cs * si);
+      y[2 * l + 1] = float(cs * c - sn * si);
+    } else {
+      y[l] = float(nn::wrap_angle(double(y[l]) + turn[l]));
+    }
   }
 }
 
@@ -300,8 +336,9 @@ void mirror_targets(const SampleSet& s, float* y, float* w) {
 // enabled; it gathers a few columns, so scalar loops cost nothing measurable.
 __attribute__((optimize("no-tree-loop-vectorize")))
 void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, int64_t n, const Augment* aug,
-                nn::Rng* rng, nn::Mat<float>& x, nn::Mat<float>& y, nn::Mat<float>& w) {
+                nn::Rng* rng, nn::Mat<float>& x, nn::Mat<float>& y, nn::Mat<float>& w, nn::Mat<float>* totals) {
   const int Fd = s.features_per_frame(), Wn = s.window;
+  if (totals) nn::ensure_shape(*totals, 4, n);
   nn::ensure_shape(x, Fd, n * Wn);
   nn::ensure_shape(y, s.out, n);
   nn::ensure_shape(w, s.out, n);
@@ -318,6 +355,10 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
         a.cos_yaw = std::cos(yaw);
         a.sin_yaw = std::sin(yaw);
       }
+      if (aug->twist_rad > 0 && rng->uniform() < aug->twist_p) {
+        a.twist = true;
+        for (const TwistChain& c : s.twist_chains) a.turn[c.limb] = rng->uniform(-aug->twist_rad, aug->twist_rad);
+      }
     }
     for (int j = 0; j < Wn; ++j) {
       const int64_t f = std::max(start, g - (Wn - 1) + j);
@@ -326,6 +367,17 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
     y.col(i) = s.Y.col(g);
     w.col(i) = s.W.col(g);
     if (a.mirror) mirror_targets(s, y.col(i).data(), w.col(i).data());
+    if (a.twist) turn_targets(s, a.turn, y.col(i).data());
+    if (totals) {
+      for (int side = 0; side < 2; ++side) {
+        const int from = a.mirror ? 1 - side : side;  // mirrored: the other arm, turning the other way
+        const float t = s.arm_total_twist.cols() ? s.arm_total_twist(from, g) : kNaN;
+        const float wt = s.TW.cols() ? s.TW(from, g) : 0.f;
+        const double v = (a.mirror ? -double(t) : double(t)) + a.turn[side] + a.turn[2 + side];
+        (*totals)(side, i) = std::isfinite(v) ? float(nn::wrap_angle(v)) : 0.f;
+        (*totals)(2 + side, i) = std::isfinite(v) ? wt : 0.f;
+      }
+    }
     if (!angles && a.scale != 1) y.col(i) *= float(a.scale);  // a bigger person in the image is bigger in 3D
   }
   norm.apply_inputs(x);
@@ -397,6 +449,31 @@ void Normaliser::apply_outputs(nn::Mat<float>& y) const {
 }
 void Normaliser::invert_outputs(nn::Mat<float>& y) const {
   if (out_mean.size()) y = ((y.array().colwise() * out_std.array()).matrix().colwise() + out_mean);
+}
+
+void supervise_straight_totals(const SampleSet& s, const nn::Mat<float>& pred, const nn::Mat<float>& totals,
+                               nn::Mat<float>& y, nn::Mat<float>& w) {
+  auto angle = [&](int l, nn::Index i) {
+    return s.sincos ? std::atan2(double(pred(2 * l, i)), double(pred(2 * l + 1, i))) : double(pred(l, i));
+  };
+  auto set = [&](int l, nn::Index i, double a, float wt) {
+    if (s.sincos) {
+      y(2 * l, i) = float(std::sin(a));
+      y(2 * l + 1, i) = float(std::cos(a));
+      w(2 * l, i) = w(2 * l + 1, i) = wt;
+    } else {
+      y(l, i) = float(nn::wrap_angle(a));
+      w(l, i) = wt;
+    }
+  };
+  for (nn::Index i = 0; i < pred.cols(); ++i)
+    for (int side = 0; side < 2; ++side) {
+      const float wt = totals(2 + side, i);
+      if (wt <= 0) continue;
+      const double t = totals(side, i), upper = angle(side, i), fore = angle(2 + side, i);
+      set(side, i, t - fore, wt);
+      set(2 + side, i, t - upper, wt);
+    }
 }
 
 nn::Mat<float> decode_angles(const SampleSet& s, const nn::Mat<float>& out) {

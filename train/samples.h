@@ -12,8 +12,9 @@
 //              lift: (K-1)*3 root-relative camera-frame coordinates (metres), root excluded
 //   weights    W: out x F, 0 where a label is masked (jump, missing, singular per config)
 //   samples    the frames whose whole window and target are finite
-// Features of a window (make_batch): per frame the positions, plus velocities when configured,
-// after augmentation; then z-scored with the training set's statistics.
+// Features of a window (make_batch): per frame the positions, plus velocities and the limb-frame
+// features (train/limb_features.h) when configured, after augmentation; then z-scored with the
+// training set's statistics.
 #pragma once
 
 #include <cstdint>
@@ -24,6 +25,7 @@
 #include "nn/rng.h"
 #include "nn/tensor.h"
 #include "train/config.h"
+#include "train/limb_features.h"
 
 namespace stickbot::nn {
 struct LoadedModelInfo;
@@ -38,8 +40,11 @@ struct SeqInfo {
 struct SampleSet {
   Task task = Task::Rot;
   int window = 1, dim = 0, out = 0;
-  bool sincos = false, velocities = false;
+  bool sincos = false, velocities = false, limb_frames = false;
+  LimbFeatureIndex limb_index;   // when limb_frames or the twist augmentation
+  std::vector<TwistChain> twist_chains;  // when the twist augmentation
   nn::Mat<float> P, Y, W;
+  nn::Mat<float> TW;  // 2 x F (mask.straight_total): 1 where only the arm total of that side is trained
   // Per frame: stream, sequence, frame in sequence; for evaluation: raw twist (8), flexion (4),
   // arm total twist (2), and the full root-relative 3D target in metres for lift.
   std::vector<int> frame_stream, frame_seq, frame_index;
@@ -56,7 +61,7 @@ struct SampleSet {
   int root = -1;                 // keypoint excluded from lift targets (-1: none)
 
   int64_t frames() const { return P.cols(); }
-  int features_per_frame() const { return velocities ? 2 * dim : dim; }
+  int features_per_frame() const { return (velocities ? 2 * dim : dim) + (limb_frames ? kLimbFeatures : 0); }
 };
 
 struct SampleFilter {
@@ -87,15 +92,26 @@ struct Normaliser {
 
 struct Augment {
   bool mirror = false;
-  double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0;
-  bool any() const { return mirror || scale_min != 1 || scale_max != 1 || noise > 0 || yaw_rad > 0; }
+  double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0, twist_rad = 0, twist_p = 0.5;
+  bool any() const { return mirror || scale_min != 1 || scale_max != 1 || noise > 0 || yaw_rad > 0 || twist_rad > 0; }
 };
 Augment augment_from(const RunConfig& c);
 
 // Gathers samples idx[0..n) into x (features x n*window, normalised), y (out x n) and w
 // (out x n). `aug` and `rng` may be null (evaluation). Buffers are resized only when n changes.
+// `totals` (optional, 4 x n): the samples' arm total twists (left, right; radians, augmented
+// like the targets) and their straight-elbow weights (s.TW).
 void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, int64_t n, const Augment* aug,
-                nn::Rng* rng, nn::Mat<float>& x, nn::Mat<float>& y, nn::Mat<float>& w);
+                nn::Rng* rng, nn::Mat<float>& x, nn::Mat<float>& y, nn::Mat<float>& w,
+                nn::Mat<float>* totals = nullptr);
+
+// mask.straight_total: where a side's arm labels are masked as straight but its total is known,
+// sets the upper-arm target to total - predicted forearm and the forearm's to total - predicted
+// upper arm (weight = the total's). With the targets held fixed this is the gradient of the
+// squared error of (upper + forearm - total): the network keeps its own split and learns the sum.
+// pred: raw network outputs (out x n) of the batch; y, w as make_batch gave them.
+void supervise_straight_totals(const SampleSet& s, const nn::Mat<float>& pred, const nn::Mat<float>& totals,
+                               nn::Mat<float>& y, nn::Mat<float>& w);
 
 // Decodes network outputs (after invert_outputs) into angles (8 x n) for rot tasks.
 nn::Mat<float> decode_angles(const SampleSet& s, const nn::Mat<float>& out);

@@ -15,7 +15,7 @@ long write_untrained_model(const std::string& path, const UntrainedModelSpec& s)
   const long K = long(set.keypoints.size());
   const bool lift = cfg.task == train::Task::Lift;
   const long dim = K * (cfg.task == train::Task::Rot ? 3 : 2);
-  const long in = cfg.velocities ? 2 * dim : dim;
+  const long in = train::features_per_frame(cfg, dim);
   const long out = lift ? (set.origin >= 0 ? K - 1 : K) * 3 : (cfg.sincos ? 16 : 8);
   nn::Network<float> net(train::resolve_network(cfg, in, out), s.seed);
   const nlohmann::json meta = {{"task", train::task_name(cfg.task)},

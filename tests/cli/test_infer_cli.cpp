@@ -313,7 +313,7 @@ TEST(InferCli, BenchInferPrintsJsonLines) {
     v[j["case"].get<std::string>()][j["what"].get<std::string>()] = j["value"].get<double>();
     if (j["case"] == "g1_2d_lift_rot_ik") {
       EXPECT_GT(j["lift_params"].get<long>(), 4000000) << "the paper-sized Martinez network";
-      EXPECT_EQ(j["rot_params"].get<long>(), 12792) << "the STONES network";
+      EXPECT_EQ(j["rot_params"].get<long>(), 12792 + 52 * 64) << "the STONES network with its 52 limb-frame inputs";
       EXPECT_EQ(j["limit_violations"], 0);
     }
   }

@@ -140,13 +140,23 @@ TEST(Twist, StonesProjectionAgreesForLegsAndIsSingularForTPoseArms) {
   EXPECT_TRUE(L.mask[0] & kMaskSingular);
 }
 
-TEST(Twist, DiscontinuityRepairAndMask) {
+namespace {
+
+// T frames of labels: every twist 0, every joint bent 1 rad, no masks.
+Labels still_labels(int T) {
   Labels L;
-  L.frames = 100;
-  L.twist.assign(100 * kLimbs, 0.0);
-  L.flexion.assign(100 * 4, 1.0);
-  L.arm_total.assign(200, 0.0);
-  L.mask.assign(100 * kLimbs, 0);
+  L.frames = T;
+  L.twist.assign(size_t(T) * kLimbs, 0.0);
+  L.flexion.assign(size_t(T) * 4, 1.0);
+  L.arm_total.assign(size_t(T) * 2, 0.0);
+  L.mask.assign(size_t(T) * kLimbs, 0);
+  return L;
+}
+
+}  // namespace
+
+TEST(Twist, DiscontinuityRepairAndMask) {
+  Labels L = still_labels(100);
   for (int t = 0; t < 100; ++t) {
     const double smooth = 0.01 * t;
     L.twist[t * kLimbs + 4] = wrap_angle(smooth + (t >= 40 && t < 60 ? kPi : 0));    // thigh_l flips for 20 frames
@@ -289,6 +299,42 @@ TEST(Twist, ArmBranchesTurnAFlippedHandBackAndResolveTheStraightElbowSplit) {
     EXPECT_EQ(b[0].fore, 0);
     EXPECT_EQ(b[1].fore, 0);
   }
+}
+
+// Upper arm and forearm turning half a turn together (the solver trading the twist as the elbow
+// passes straight) is left alone and masked; a forearm turning alone is still a flip to undo.
+TEST(Twist, ArmTwistTradeIsNotAFlip) {
+  Labels L = still_labels(100);
+  for (int t = 0; t < 100; ++t) {
+    const double smooth = 0.01 * t;
+    L.twist[t * kLimbs + 0] = wrap_angle(-2.0 + smooth + (t >= 50 ? kPi : 0));  // left: trade at frame 50
+    L.twist[t * kLimbs + 2] = wrap_angle(2.5 - smooth + (t >= 51 ? kPi : 0));   // (the forearm a frame later)
+    L.twist[t * kLimbs + 3] = wrap_angle(0.3 + smooth + (t >= 30 ? kPi : 0));   // right forearm alone: a flip
+  }
+  const Labels raw = L;
+  const JumpReport r = repair_discontinuities(L, 100, {});
+  EXPECT_EQ(r.limbs[0].trades, 1);
+  EXPECT_EQ(r.limbs[2].trades, 1);
+  EXPECT_EQ(r.limbs[0].flips_repaired, 0);
+  EXPECT_EQ(r.limbs[3].flips_repaired, 1);
+  EXPECT_EQ(r.limbs[3].trades, 0);
+  for (int t = 0; t < 100; ++t) {
+    for (int l : {0, 2}) {
+      EXPECT_EQ(L.twist[t * kLimbs + l], raw.twist[t * kLimbs + l]) << t;  // not shifted
+      EXPECT_FALSE(L.mask[t * kLimbs + l] & kMaskRepaired) << t;
+    }
+    EXPECT_NEAR(wrap_angle(L.twist[t * kLimbs + 3] - 0.3 - 0.01 * t), 0, 1e-12) << t;  // the flip undone
+  }
+  EXPECT_TRUE(L.mask[50 * kLimbs + 0] & kMaskJump);
+  EXPECT_TRUE(L.mask[51 * kLimbs + 2] & kMaskJump);
+  EXPECT_FALSE(L.mask[20 * kLimbs + 0] & kMaskJump);
+  // a bent elbow on a single frame is enough to forbid the (pi, pi) branch trade of a clip
+  Labels B = arm_labels(-2.1, 2.7, 5 * kDeg, -2.1, 2.7, 5 * kDeg);
+  B.flexion[60 * 4 + 1] = 25 * kDeg;
+  const auto b = repair_arm_branches(B, 120, {});
+  EXPECT_NEAR(b[0].upper, kPi, 1e-12);
+  EXPECT_EQ(b[1].upper, 0);
+  EXPECT_TRUE(b[1].bent);
 }
 
 namespace {

@@ -178,13 +178,17 @@ TEST(Recurrent, StonesParameterCount) {
   std::ifstream f(test::fixture("../../configs/stones.json"));
   ASSERT_TRUE(f.good()) << "configs/stones.json";
   json arch = json::parse(f).at("network");
-  for (json& layer : arch["layers"])  // the training config leaves the output size to the task
+  for (json& layer : arch["layers"])  // the training config leaves the sizes to the task
     if (layer.value("out", json()) == "auto") layer["out"] = 8;
+  EXPECT_FALSE(arch["layers"][0].contains("in"));
+  arch["layers"][0]["in"] = 72;  // the paper's input: 24 joints x 3
   nn::Network<float> net(arch, 0);
   std::printf("STONES network: %lld parameters\n", (long long)net.num_params());
   EXPECT_EQ(net.num_params(), 12792);  // as the paper states (Keras: one bias per layer)
   EXPECT_EQ(net.in_features(), 72);
   EXPECT_EQ(net.out_features(), 8);
+  arch["layers"][0]["in"] = 72 + 52;  // configs/stones.json adds the limb-frame features
+  EXPECT_EQ(nn::Network<float>(arch, 0).num_params(), 12792 + 52 * 64);
 }
 
 TEST(Recurrent, ConfigErrors) {

@@ -12,6 +12,9 @@
 #include "train/model_runtime.h"
 #include "train/predict.h"
 #include "train/samples.h"
+#include "train/limb_features.h"
+#include "data/keypoint_set.h"
+#include "data/rotation.h"
 #include "tests/train/fixture.h"
 
 using namespace stickbot;
@@ -160,6 +163,98 @@ TEST(TrainRun, ClearErrors) {
   EXPECT_NE(error_of([&] { train::train_run(o); }).find("named configs:"), std::string::npos);
   o = options(d, test::write_config(d, "broken.json", "{\"task\": "));
   EXPECT_NE(error_of([&] { train::train_run(o); }).find("expected valid JSON"), std::string::npos);
+  // the limb-frame options need what they work on
+  auto config_error = [&](const std::string& from, const std::string& to) {
+    std::string c = kSmallRot;
+    c.replace(c.find(from), from.size(), to);
+    return error_of([&] { train::parse_run_config(json::parse(c), "c.json"); });
+  };
+  EXPECT_NE(config_error("\"task\": \"rot\"", "\"task\": \"lift\", \"inputs\": {\"limb_frames\": true}").find("needs 3D keypoints"),
+            std::string::npos);
+  EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"augment\": {\"twist_deg\": 200}").find("twist_deg must be in [0, 180]"),
+            std::string::npos);
+  EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"mask\": {\"straight_total\": true}").find("needs mask.singular"),
+            std::string::npos);
+  const std::string h36m = error_of([&] { train::LimbFeatureIndex::from(data::load_keypoint_set("h36m17")); });
+  EXPECT_NE(h36m.find("keypoint set 'h36m17' does not have"), std::string::npos) << h36m;
+}
+
+// mask.straight_total: the upper-arm target becomes total - predicted forearm and vice versa, so
+// (held fixed) the squared-error gradient is that of (upper + forearm - total); other limbs and
+// frames keep their targets.
+TEST(Samples, StraightElbowFramesTrainTheArmTotal) {
+  for (const bool sincos : {false, true}) {
+    train::SampleSet s;
+    s.sincos = sincos;
+    s.out = sincos ? 16 : 8;
+    const int per = sincos ? 2 : 1;
+    nn::Mat<float> pred = nn::Mat<float>::Zero(s.out, 2), y = nn::Mat<float>::Constant(s.out, 2, 0.25f),
+                   w = nn::Mat<float>::Zero(s.out, 2), totals = nn::Mat<float>::Zero(4, 2);
+    auto put = [&](nn::Mat<float>& m, int l, int i, double a) {
+      if (sincos) m(2 * l, i) = float(std::sin(a)), m(2 * l + 1, i) = float(std::cos(a));
+      else m(l, i) = float(a);
+    };
+    put(pred, 0, 0, 0.3);   // upper arm left
+    put(pred, 2, 0, 0.5);   // forearm left
+    put(pred, 1, 0, -2.0);  // upper arm right (its total is not trained: weight 0)
+    put(pred, 3, 0, 3.0);
+    totals(0, 0) = 1.0f;
+    totals(2, 0) = 1.0f;  // left: straight, total 1.0 rad
+    totals(1, 0) = 2.9f;  // right: total given but weight 0
+    train::supervise_straight_totals(s, pred, totals, y, w);
+    auto angle = [&](int l, int i) { return sincos ? std::atan2(y(2 * l, i), y(2 * l + 1, i)) : y(l, i); };
+    EXPECT_NEAR(angle(0, 0), 1.0 - 0.5, 1e-6);
+    EXPECT_NEAR(angle(2, 0), 1.0 - 0.3, 1e-6);
+    EXPECT_EQ(w(per * 0, 0), 1.f);
+    EXPECT_EQ(w(per * 2, 0), 1.f);
+    EXPECT_EQ(w(per * 1, 0), 0.f);
+    EXPECT_EQ(y(per * 1, 0), 0.25f);
+    EXPECT_EQ(y(per * 4, 0), 0.25f);
+    EXPECT_EQ(w(per * 0, 1), 0.f);  // the second sample has no straight arm
+    EXPECT_EQ(y(per * 0, 1), 0.25f);
+    if (!sincos) {  // wrapped: total - forearm across +-pi stays in (-pi, pi]
+      put(pred, 2, 0, -3.0);
+      totals(0, 0) = 3.0f;
+      train::supervise_straight_totals(s, pred, totals, y, w);
+      EXPECT_NEAR(y(0, 0), 6.0 - 2 * M_PI, 1e-6);
+    }
+  }
+}
+
+// The twist augmentation turns the limbs in the positions and the labels alike: the limb-frame
+// features of an augmented batch move by the same angles as its targets.
+TEST(Samples, TwistAugmentationTurnsInputsAndTargetsAlike) {
+  test::TempDir d;
+  std::string c = kSmallRot;
+  c.replace(c.find("\"window\": 2"), 11, "\"window\": 1, \"inputs\": {\"limb_frames\": true}, \"augment\": {\"twist_deg\": 90, \"twist_p\": 1}");
+  const train::RunConfig cfg = train::load_run_config(test::write_config(d, "c.json", c));
+  const train::SampleSet s = train::load_samples({test::generated_dataset()}, {"s1"}, cfg);
+  train::Normaliser n = train::Normaliser::fit(s, false);
+  n.in_mean.setZero();  // raw features out of make_batch
+  n.in_std.setOnes();
+  n.in_keep.setOnes();
+  const int64_t N = 300;
+  nn::Mat<float> x0, y0, w0, x, y, w;
+  make_batch(s, n, s.samples.data(), N, nullptr, nullptr, x0, y0, w0);
+  train::Augment a = train::augment_from(cfg);
+  nn::Rng rng(11);
+  make_batch(s, n, s.samples.data(), N, &a, &rng, x, y, w);
+  const int D = s.dim;
+  // (limb, feature pair): upper arms and forearms are exact where the elbow is bent, thighs by the knee
+  const std::vector<std::pair<int, int>> pairs = {{0, 6}, {1, 22}, {2, 8}, {3, 24}, {4, 38}, {5, 48}};
+  int checked = 0;
+  for (int64_t i = 0; i < N; ++i)
+    for (const auto& [l, at] : pairs) {
+      const float* f0 = x0.col(i).data() + D + at;
+      const float* f1 = x.col(i).data() + D + at;
+      if (std::hypot(f0[0], f0[1]) < 0.99 || w0(l, i) <= 0) continue;  // feature faded or label masked
+      const double feature_turn = data::wrap_angle(std::atan2(f1[1], f1[0]) - std::atan2(f0[1], f0[0]));
+      const double label_turn = data::wrap_angle(double(y(l, i)) - y0(l, i));
+      EXPECT_NEAR(data::wrap_angle(feature_turn - label_turn), 0, 2e-4) << "sample " << i << " limb " << l;
+      ++checked;
+    }
+  EXPECT_GT(checked, 300);
+  EXPECT_GT((y - y0).cwiseAbs().maxCoeff(), 0.5f);  // it did turn
 }
 
 TEST(TrainRun, LiftTaskAndLoso) {
@@ -213,7 +308,8 @@ TEST(Samples, AugmentedBatchesStayInRange) {
 TEST(ModelRuntime, FrameByFrameEqualsBatchedPrediction) {
   test::TempDir d;
   std::string cfg = kSmallRot;
-  cfg.replace(cfg.find("\"window\": 2"), 11, "\"window\": 3, \"angles\": \"sincos\", \"inputs\": {\"velocities\": true}");
+  cfg.replace(cfg.find("\"window\": 2"), 11,
+              "\"window\": 3, \"angles\": \"sincos\", \"inputs\": {\"velocities\": true, \"limb_frames\": true}");
   train::TrainOptions o = options(d, test::write_config(d, "c.json", cfg));
   o.epochs = 1;
   const train::TrainResult r = train::train_run(o);
