@@ -90,7 +90,7 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
   }
   if (j.contains("augment")) {
     const json& a = j.at("augment");
-    only_keys(a, origin, "augment", {"mirror", "scale", "noise", "yaw_deg", "twist_deg", "twist_p"});
+    only_keys(a, origin, "augment", {"mirror", "scale", "noise", "yaw_deg", "twist_deg", "twist_p", "view_deg"});
     c.mirror = get<bool>(a, "mirror", false, origin);
     if (a.contains("scale")) {
       const auto s = get<std::vector<double>>(a, "scale", {}, origin);
@@ -106,6 +106,9 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
     if (!(c.twist_deg >= 0 && c.twist_deg <= 180)) bad(origin, "augment.twist_deg must be in [0, 180]");
     if (!(c.twist_p >= 0 && c.twist_p <= 1)) bad(origin, "augment.twist_p must be in [0, 1]");
     if (c.twist_deg > 0 && c.task != Task::Rot) bad(origin, "augment.twist_deg needs 3D keypoints (task rot)");
+    c.view_deg = get<double>(a, "view_deg", 0.0, origin);
+    if (!(c.view_deg >= 0 && c.view_deg <= 180)) bad(origin, "augment.view_deg must be in [0, 180]");
+    if (c.view_deg > 0 && c.task == Task::Rot) bad(origin, "augment.view_deg needs camera views (task rot2d or lift)");
   }
   if (!j.contains("network")) bad(origin, "needs \"network\"");
   c.network = j.at("network");

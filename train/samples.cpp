@@ -130,6 +130,8 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
   s.flexion.setConstant(4, angles ? F : 0, kNaN);
   s.arm_total_twist.setConstant(2, angles ? F : 0, kNaN);
   s.TW.setZero(2, cfg.straight_total ? F : 0);
+  s.root_relative_2d = cfg.root_relative_2d;
+  s.C3.resize(cfg.view_deg > 0 ? 3 * K : 0, cfg.view_deg > 0 ? F : 0);
   s.frame_stream.resize(size_t(F));
   s.frame_seq.resize(size_t(F));
   s.frame_index.resize(size_t(F));
@@ -142,6 +144,7 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
     s.stream_start.push_back(g);
     s.stream_cx.push_back(st.cam >= 0 ? q.cameras[size_t(st.cam)].camera.c[0] : 0.0);
     s.stream_camera.push_back(st.cam >= 0 ? q.cameras[size_t(st.cam)].camera.name : "");
+    if (s.C3.size()) s.stream_cam.push_back(q.cameras[size_t(st.cam)].camera);
     const double scale = (!cams && cfg.scale == "torso") ? median_torso(q.keypoints3d_norm, T, K, s.set) : 1.0;
     for (int t = 0; t < T; ++t, ++g) {
       s.frame_stream[size_t(g)] = int(si);
@@ -152,6 +155,8 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
         const float* f = &q.keypoints3d_norm[size_t(t) * K * 3];
         for (int i = 0; i < K * 3; ++i) s.P(i, g) = float(f[i] / scale);
       } else {
+        if (s.C3.size())
+          for (int i = 0; i < 3 * K; ++i) s.C3(i, g) = q.cameras[size_t(st.cam)].keypoints3d_cam[size_t(t) * K * 3 + size_t(i)];
         const float* f = &q.cameras[size_t(st.cam)].keypoints2d[size_t(t) * K * 2];
         const float ru = s.root >= 0 ? f[2 * s.root] : 0.f, rv = s.root >= 0 ? f[2 * s.root + 1] : 0.f;
         for (int k = 0; k < K; ++k) {
@@ -232,6 +237,7 @@ Augment augment_from(const RunConfig& c) {
   a.yaw_rad = c.yaw_deg * M_PI / 180;
   a.twist_rad = c.twist_deg * M_PI / 180;
   a.twist_p = c.twist_p;
+  a.view_rad = c.view_deg * M_PI / 180;
   return a;
 }
 
@@ -240,17 +246,53 @@ namespace {
 // Window features of sample frame g into column block xb (features x window), raw units.
 // Augmentation parameters are per sample: mirror, scale, yaw, noise from rng.
 struct SampleAug {
-  bool mirror = false, twist = false;
+  bool mirror = false, twist = false, view = false;
   double scale = 1, cos_yaw = 1, sin_yaw = 0;
   double turn[kLimbs] = {};  // twist augmentation per limb, radians
+  Eigen::Matrix3d view_R = Eigen::Matrix3d::Identity();  // view augmentation: camera-frame turn
+  Eigen::Vector3d view_pivot = Eigen::Vector3d::Zero();   // about the target frame's pelvis
 };
+
+// The view augmentation's 2D keypoints of frame f: its camera-frame keypoints turned by a.view_R
+// about a.view_pivot, projected with the stream's camera (distortion included), root-relative
+// when the set is. out: K x 2.
+void turned_view(const SampleSet& s, int64_t f, const SampleAug& a, double* out) {
+  const int K = int(s.keypoint_names.size());
+  thread_local std::vector<Eigen::Vector3d> pts;
+  thread_local std::vector<Eigen::Vector2d> px;
+  pts.resize(size_t(K));
+  px.resize(size_t(K));
+  for (int k = 0; k < K; ++k) {
+    const Eigen::Vector3d x(s.C3(3 * k, f), s.C3(3 * k + 1, f), s.C3(3 * k + 2, f));
+    pts[size_t(k)] = a.view_pivot + a.view_R * (x - a.view_pivot);
+  }
+  data::Camera cam = s.stream_cam[size_t(s.frame_stream[size_t(f)])];
+  cam.R.setIdentity();  // the points are in the camera's frame already
+  cam.T.setZero();
+  data::project(cam, pts.data(), pts.size(), px.data());
+  for (int k = 0; k < K; ++k) {
+    const Eigen::Vector2d r = s.root_relative_2d && s.root >= 0 ? px[size_t(s.root)] : Eigen::Vector2d::Zero();
+    out[2 * k] = px[size_t(k)].x() - r.x();
+    out[2 * k + 1] = px[size_t(k)].y() - r.y();
+  }
+}
 
 void frame_features(const SampleSet& s, int64_t frame, int64_t prev, const SampleAug& a, const Augment* aug,
                     nn::Rng* rng, float* out) {
   const int K = int(s.keypoint_names.size());
   const bool three = s.dim == 3 * K;
+  thread_local std::vector<double> view_px;  // 2D of the turned view, per frame written
+  int64_t view_frame = -1;
   auto pos = [&](int64_t f, int k, int d) {
     const int src = a.mirror ? s.set.mirror[size_t(k)] : k;
+    if (a.view && !three) {
+      if (view_frame != f) {
+        view_px.resize(size_t(2 * K));
+        turned_view(s, f, a, view_px.data());
+        view_frame = f;
+      }
+      return view_px[size_t(2 * src + d)];
+    }
     return double(s.P(three ? 3 * src + d : 2 * src + d, f));
   };
   auto write = [&](int64_t f, float* dst) {
@@ -355,6 +397,13 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
         a.cos_yaw = std::cos(yaw);
         a.sin_yaw = std::sin(yaw);
       }
+      if (aug->view_rad > 0 && s.C3.size()) {
+        a.view = true;
+        a.view_R = Eigen::AngleAxisd(rng->uniform(-aug->view_rad, aug->view_rad), Eigen::Vector3d::UnitY()).toRotationMatrix();
+        std::vector<Eigen::Vector3d> frame(s.keypoint_names.size());
+        for (size_t k = 0; k < frame.size(); ++k) frame[k] = Eigen::Vector3d(s.C3(3 * k, g), s.C3(3 * k + 1, g), s.C3(3 * k + 2, g));
+        a.view_pivot = data::pelvis_centre(frame.data(), s.set);
+      }
       if (aug->twist_rad > 0 && rng->uniform() < aug->twist_p) {
         a.twist = true;
         for (const TwistChain& c : s.twist_chains) a.turn[c.limb] = rng->uniform(-aug->twist_rad, aug->twist_rad);
@@ -366,6 +415,8 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
     }
     y.col(i) = s.Y.col(g);
     w.col(i) = s.W.col(g);
+    if (a.view && !angles)  // root-relative camera-frame targets turn with the person
+      for (int r = 0; r + 2 < s.out; r += 3) y.col(i).segment<3>(r) = (a.view_R * y.col(i).segment<3>(r).cast<double>()).cast<float>();
     if (a.mirror) mirror_targets(s, y.col(i).data(), w.col(i).data());
     if (a.twist) turn_targets(s, a.turn, y.col(i).data());
     if (totals) {

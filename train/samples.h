@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "data/camera.h"
 #include "data/keypoint_set.h"
 #include "nn/rng.h"
 #include "nn/tensor.h"
@@ -53,6 +54,11 @@ struct SampleSet {
   std::vector<int64_t> stream_start;
   std::vector<double> stream_cx;
   std::vector<std::string> stream_camera;
+  // Camera tasks with the view augmentation: each stream's camera and, per frame, the keypoints
+  // in that camera's frame (3K x F, metres) to turn and project again.
+  std::vector<data::Camera> stream_cam;
+  nn::Mat<float> C3;
+  bool root_relative_2d = false;
   std::vector<SeqInfo> seqs;
   std::vector<int64_t> samples;  // global frame indices usable as samples
   long dropped_nonfinite = 0;    // frames dropped for NaN inputs or targets
@@ -92,8 +98,10 @@ struct Normaliser {
 
 struct Augment {
   bool mirror = false;
-  double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0, twist_rad = 0, twist_p = 0.5;
-  bool any() const { return mirror || scale_min != 1 || scale_max != 1 || noise > 0 || yaw_rad > 0 || twist_rad > 0; }
+  double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0, twist_rad = 0, twist_p = 0.5, view_rad = 0;
+  bool any() const {
+    return mirror || scale_min != 1 || scale_max != 1 || noise > 0 || yaw_rad > 0 || twist_rad > 0 || view_rad > 0;
+  }
 };
 Augment augment_from(const RunConfig& c);
 

@@ -13,7 +13,9 @@
 #include "train/predict.h"
 #include "train/samples.h"
 #include "train/limb_features.h"
+#include "data/camera.h"
 #include "data/keypoint_set.h"
+#include "data/normalise.h"
 #include "data/rotation.h"
 #include "tests/train/fixture.h"
 
@@ -175,6 +177,8 @@ TEST(TrainRun, ClearErrors) {
             std::string::npos);
   EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"mask\": {\"straight_total\": true}").find("needs mask.singular"),
             std::string::npos);
+  EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"augment\": {\"view_deg\": 30}").find("needs camera views"),
+            std::string::npos);
   const std::string h36m = error_of([&] { train::LimbFeatureIndex::from(data::load_keypoint_set("h36m17")); });
   EXPECT_NE(h36m.find("keypoint set 'h36m17' does not have"), std::string::npos) << h36m;
 }
@@ -302,6 +306,57 @@ TEST(Samples, AugmentedBatchesStayInRange) {
   // Mirroring twice is the identity on the targets: swap + negate.
   nn::Mat<float> yy = y;
   EXPECT_TRUE(yy.allFinite());
+}
+
+// The view augmentation shows the person from another side: the turned 2D inputs are exactly the
+// projection of the turned 3D targets (placed at the unmoved pelvis) through the same camera.
+TEST(Samples, ViewAugmentationProjectsTheTurnedTargets) {
+  test::TempDir d;
+  const std::string c = R"({"task": "lift", "augment": {"view_deg": 180}, "normalise_outputs": false,
+    "network": {"type": "sequential", "layers": [{"type": "linear", "out": "auto"}]}})";
+  const train::RunConfig cfg = train::load_run_config(test::write_config(d, "c.json", c));
+  const train::SampleSet s = train::load_samples({test::generated_dataset()}, {"s1"}, cfg);
+  ASSERT_EQ(s.C3.cols(), s.frames());
+  train::Normaliser n;  // identity: raw pixels in, raw metres out
+  n.in_mean = nn::Vec<float>::Zero(s.features_per_frame());
+  n.in_std = nn::Vec<float>::Ones(s.features_per_frame());
+  const int64_t N = 200;
+  std::vector<int64_t> idx;
+  for (int64_t i = 0; i < N; ++i) idx.push_back(s.samples[size_t(i * 37 % int64_t(s.samples.size()))]);
+  nn::Mat<float> x0, y0, w0, x, y, w;
+  make_batch(s, n, idx.data(), N, nullptr, nullptr, x0, y0, w0);
+  const train::Augment a = train::augment_from(cfg);
+  nn::Rng rng(4);
+  make_batch(s, n, idx.data(), N, &a, &rng, x, y, w);
+  const int K = int(s.keypoint_names.size());
+  double worst = 0, moved = 0;
+  for (int64_t i = 0; i < N; ++i) {
+    const int64_t g = idx[size_t(i)];
+    std::vector<Eigen::Vector3d> frame(static_cast<size_t>(K)), turned;
+    for (int k = 0; k < K; ++k) frame[size_t(k)] = Eigen::Vector3d(s.C3(3 * k, g), s.C3(3 * k + 1, g), s.C3(3 * k + 2, g));
+    const Eigen::Vector3d pelvis = data::pelvis_centre(frame.data(), s.set);
+    std::vector<int> kp;
+    for (int k = 0, r = 0; k < K; ++k) {
+      if (k == s.root) continue;
+      turned.push_back(pelvis + Eigen::Vector3d(y(3 * r, i), y(3 * r + 1, i), y(3 * r + 2, i)).cast<double>());
+      kp.push_back(k);
+      ++r;
+    }
+    data::Camera cam = s.stream_cam[size_t(s.frame_stream[size_t(g)])];
+    cam.R.setIdentity();
+    cam.T.setZero();
+    std::vector<Eigen::Vector2d> px(turned.size());
+    data::project(cam, turned.data(), turned.size(), px.data());
+    for (size_t j = 0; j < kp.size(); ++j) {
+      const Eigen::Vector2d in(x(2 * kp[j], i), x(2 * kp[j] + 1, i)), in0(x0(2 * kp[j], i), x0(2 * kp[j] + 1, i));
+      worst = std::max(worst, (in - px[j]).norm());
+      moved = std::max(moved, (in - in0).norm());
+    }
+  }
+  EXPECT_LT(worst, 0.05) << "pixels";
+  EXPECT_GT(moved, 20.0) << "the views did turn";
+  // the bone lengths of the targets are kept (a rigid turn)
+  EXPECT_NEAR(y.colwise().norm().mean(), y0.colwise().norm().mean(), 1e-4);
 }
 
 // The frame-by-frame runtime (what stickbot infer uses) gives what batched evaluation gives.
