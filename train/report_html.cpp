@@ -174,11 +174,17 @@ std::string render_report_html(const ReportInputs& in) {
     if (!strata.empty())
       for (auto it = strata.begin().value().begin(); it != strata.begin().value().end(); ++it) limbs.push_back(it.key());
     for (const auto& l : limbs) o << "<th>" << html_escape(l) << "</th>";
+    const json totals = m.value("arm_total_twist_strata", json::object());
+    if (!totals.empty()) o << "<th>arm total, left</th><th>arm total, right</th>";
     o << "</tr>";
     for (auto it = strata.begin(); it != strata.end(); ++it) {
       o << "<tr><td>" << html_escape(it.key()) << "</td>";
       for (const auto& l : limbs)
         o << "<td>" << jfmt(it.value()[l]["rmse_deg"]) << " <small>(" << it.value()[l].value("frames", 0) << ")</small></td>";
+      if (totals.contains(it.key()))
+        for (const char* side : {"left", "right"})
+          o << "<td>" << jfmt(totals[it.key()][side]["rmse_deg"]) << " <small>(" << totals[it.key()][side].value("frames", 0)
+            << ")</small></td>";
       o << "</tr>";
     }
     o << "</table><p>Arm total twist (upper arm + forearm) RMSE: left <b>" << jfmt(m["arm_total_twist_rmse_deg"]["left"])

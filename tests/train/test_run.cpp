@@ -92,12 +92,17 @@ TEST(TrainRun, WritesModelLastAndLogThenEvaluates) {
   EXPECT_TRUE(m["per_limb"]["shank_l"]["r2"].is_null());
   EXPECT_EQ(m["per_limb"].size(), 8u);
   EXPECT_EQ(m["strata"].size(), 4u);
+  ASSERT_TRUE(m.contains("arm_total_twist_strata"));
+  long total_frames = 0;  // the per-bin totals cover the frames of the overall total
+  for (const auto& [bin, sides] : m["arm_total_twist_strata"].items()) total_frames += sides["left"]["frames"].get<long>();
+  EXPECT_EQ(total_frames, m["frames"].get<long>());
   // 4 epochs of a 16-unit RNN on two subjects already beat predicting the training mean.
   EXPECT_LT(m["rmse_deg_mean"].get<double>(), m["baselines"]["mean"]["rmse_deg_mean"].get<double>());
   EXPECT_GT(m["mse_ratio_vs_ols"].get<double>(), 0.0);
   std::ifstream html(e.out + "/report.html");
   const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
   EXPECT_NE(page.find("<svg"), std::string::npos);
+  EXPECT_NE(page.find("arm total, left"), std::string::npos);
   EXPECT_NE(page.find("</html>"), std::string::npos);
   EXPECT_EQ(page.find("http://"), page.find("http://www.w3.org/2000/svg"));  // no external resources
 }
