@@ -250,26 +250,32 @@ struct SampleAug {
   double scale = 1, cos_yaw = 1, sin_yaw = 0;
   double turn[kLimbs] = {};  // twist augmentation per limb, radians
   Eigen::Matrix3d view_R = Eigen::Matrix3d::Identity();  // view augmentation: camera-frame turn
-  Eigen::Vector3d view_pivot = Eigen::Vector3d::Zero();   // about the target frame's pelvis
 };
 
 // The view augmentation's 2D keypoints of frame f: its camera-frame keypoints turned by a.view_R
-// about a.view_pivot, projected with the stream's camera (distortion included), root-relative
-// when the set is. out: K x 2.
+// about that frame's own pelvis (the person faces another way along the same path; turning a
+// window's frames about one pivot would swing a fast walker's other frames metres away, behind
+// the camera), projected with the stream's camera (distortion included), root-relative when the
+// set is. A frame that still projects to a non-finite point keeps its source 2D. out: K x 2.
 void turned_view(const SampleSet& s, int64_t f, const SampleAug& a, double* out) {
   const int K = int(s.keypoint_names.size());
   thread_local std::vector<Eigen::Vector3d> pts;
   thread_local std::vector<Eigen::Vector2d> px;
   pts.resize(size_t(K));
   px.resize(size_t(K));
-  for (int k = 0; k < K; ++k) {
-    const Eigen::Vector3d x(s.C3(3 * k, f), s.C3(3 * k + 1, f), s.C3(3 * k + 2, f));
-    pts[size_t(k)] = a.view_pivot + a.view_R * (x - a.view_pivot);
-  }
+  for (int k = 0; k < K; ++k) pts[size_t(k)] = Eigen::Vector3d(s.C3(3 * k, f), s.C3(3 * k + 1, f), s.C3(3 * k + 2, f));
+  const Eigen::Vector3d pivot = data::pelvis_centre(pts.data(), s.set);
+  for (auto& p : pts) p = pivot + a.view_R * (p - pivot);
   data::Camera cam = s.stream_cam[size_t(s.frame_stream[size_t(f)])];
   cam.R.setIdentity();  // the points are in the camera's frame already
   cam.T.setZero();
   data::project(cam, pts.data(), pts.size(), px.data());
+  bool finite = true;
+  for (const auto& p : px) finite = finite && p.allFinite();
+  if (!finite) {
+    for (int i = 0; i < 2 * K; ++i) out[i] = s.P(i, f);
+    return;
+  }
   for (int k = 0; k < K; ++k) {
     const Eigen::Vector2d r = s.root_relative_2d && s.root >= 0 ? px[size_t(s.root)] : Eigen::Vector2d::Zero();
     out[2 * k] = px[size_t(k)].x() - r.x();
@@ -400,9 +406,6 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
       if (aug->view_rad > 0 && s.C3.size()) {
         a.view = true;
         a.view_R = Eigen::AngleAxisd(rng->uniform(-aug->view_rad, aug->view_rad), Eigen::Vector3d::UnitY()).toRotationMatrix();
-        std::vector<Eigen::Vector3d> frame(s.keypoint_names.size());
-        for (size_t k = 0; k < frame.size(); ++k) frame[k] = Eigen::Vector3d(s.C3(3 * k, g), s.C3(3 * k + 1, g), s.C3(3 * k + 2, g));
-        a.view_pivot = data::pelvis_centre(frame.data(), s.set);
       }
       if (aug->twist_rad > 0 && rng->uniform() < aug->twist_p) {
         a.twist = true;

@@ -362,6 +362,13 @@ TEST(Samples, ViewAugmentationProjectsTheTurnedTargets) {
   EXPECT_GT(moved, 20.0) << "the views did turn";
   // the bone lengths of the targets are kept (a rigid turn)
   EXPECT_NEAR(y.colwise().norm().mean(), y0.colwise().norm().mean(), 1e-4);
+  // long windows too: each frame turns about its own pelvis, so no frame swings behind the camera
+  std::string wide = c;
+  wide.replace(wide.find("\"task\": \"lift\""), 14, "\"task\": \"lift\", \"window\": 27");
+  const train::SampleSet s27 = train::load_samples({test::generated_dataset()}, {"s1"},
+                                                   train::load_run_config(test::write_config(d, "w.json", wide)));
+  make_batch(s27, n, s27.samples.data(), N, &a, &rng, x, y, w);
+  EXPECT_TRUE(x.allFinite() && y.allFinite());
 }
 
 // The frame-by-frame runtime (what stickbot infer uses) gives what batched evaluation gives.
