@@ -18,7 +18,21 @@ Trainer<T>::Trainer(Network<T>& net, std::unique_ptr<Loss<T>> loss, const TrainC
 
 template <class T>
 T Trainer<T>::step(const Mat<T>& x, const Mat<T>& y, Index steps, const Mat<T>* w) {
-  const Mat<T>& pred = net_.forward(x, Mode::Train, steps);
+  forward(x, steps);
+  return learn(y, w);
+}
+
+template <class T>
+const Mat<T>& Trainer<T>::forward(const Mat<T>& x, Index steps) {
+  pred_ = &net_.forward(x, Mode::Train, steps);
+  return *pred_;
+}
+
+template <class T>
+T Trainer<T>::learn(const Mat<T>& y, const Mat<T>* w) {
+  if (!pred_) throw std::logic_error("Trainer::learn before forward");
+  const Mat<T>& pred = *pred_;
+  pred_ = nullptr;
   const T l = loss_->forward(pred, y, w);
   if (!std::isfinite(double(l)))
     throw NonFiniteLoss("training loss became " + std::to_string(double(l)) + " at step " +

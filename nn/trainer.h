@@ -2,6 +2,8 @@
 // repeats: forward, loss, backward, clip, optimizer step, max-norm, schedule.
 //
 //   Trainer::step(x, y)  one minibatch (x: in x B*steps, y: out x B); returns the loss.
+//                        = forward(x) then learn(y): a caller whose targets depend on the
+//                        prediction (train/samples.h supervise_straight_totals) calls the two.
 //   Trainer::evaluate    loss over a whole set in Eval mode, in batches.
 //   fit(...)             epochs over shuffled minibatches (seeded), validation after each
 //                        epoch, early stopping, a callback per epoch; for data that fits in
@@ -42,6 +44,10 @@ class Trainer {
   Trainer(Network<T>& net, std::unique_ptr<Loss<T>> loss, const TrainConfig& cfg);
 
   T step(const Mat<T>& x, const Mat<T>& y, Index steps = 1, const Mat<T>* weights = nullptr);  // nn/loss.h
+  // The two halves of step: the Train-mode forward (its prediction), then loss, backward and
+  // update against y for that forward.
+  const Mat<T>& forward(const Mat<T>& x, Index steps = 1);
+  T learn(const Mat<T>& y, const Mat<T>* weights = nullptr);
   // Mean loss over all samples of (x, y), in batches of `batch` samples, Eval mode. y has one
   // column per sample or one per step.
   double evaluate(const Mat<T>& x, const Mat<T>& y, Index batch, Index steps = 1);
@@ -60,6 +66,7 @@ class Trainer {
   Optimizer<T> opt_;
   double last_grad_norm_ = 0;
   Mat<T> xb_, yb_;
+  const Mat<T>* pred_ = nullptr;  // forward's output, until learn uses it
 };
 
 struct EpochReport {

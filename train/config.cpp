@@ -46,9 +46,10 @@ V get(const json& j, const char* key, V fallback, const std::string& origin) {
 
 std::string task_name(Task t) { return t == Task::Rot ? "rot" : t == Task::Rot2d ? "rot2d" : "lift"; }
 bool task_uses_cameras(Task t) { return t != Task::Rot; }
-long features_per_frame(const RunConfig& c, long dim) {
-  return (c.velocities ? 2 * dim : dim) + (c.limb_frames ? kLimbFeatures : 0);
+long features_per_frame(long dim, bool velocities, bool limb_frames) {
+  return (velocities ? 2 * dim : dim) + (limb_frames ? kLimbFeatures : 0);
 }
+long features_per_frame(const RunConfig& c, long dim) { return features_per_frame(dim, c.velocities, c.limb_frames); }
 
 RunConfig parse_run_config(const json& j, const std::string& origin) {
   only_keys(j, origin, "the config",

@@ -80,6 +80,7 @@ nlohmann::json to_json(const RunConfig& c);
 std::string task_name(Task t);
 // Network inputs per frame for `dim` position values (K*3 or K*2): the positions, their
 // velocities when configured, the limb-frame features when configured.
+long features_per_frame(long dim, bool velocities, bool limb_frames);
 long features_per_frame(const RunConfig& c, long dim);
 bool task_uses_cameras(Task t);
 

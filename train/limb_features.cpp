@@ -104,9 +104,10 @@ void limb_features(const LimbFeatureIndex& ix, const float* pos, float* out) {
     const Vector3d hinge = unit(hinge_raw);
     put(upper, out);
     put(bent * hinge, out);
-    // Upper-arm twist: the hinge normal against the rest one (forward) carried along the swing
-    // from the rest direction, as the swing-twist labels measure it.
-    angle_about(upper, swing(Vector3d(lateral, 0, 0), upper, Vector3d(0, 0, 1)), hinge, bent, out);
+    // The rest reference about the upper arm: forward, carried along the swing from the rest
+    // direction, as the swing-twist labels measure it.
+    const Vector3d rest_ref = swing(Vector3d(lateral, 0, 0), upper, Vector3d(0, 0, 1));
+    angle_about(upper, rest_ref, hinge, bent, out);  // upper-arm twist: the hinge normal
     // Forearm twist: the hand plane (hand tip, thumb) with the hand's own bend swung out,
     // against the upper arm's direction seen across the forearm (fixed in the forearm's frame).
     const Vector3d hand = unit(thorax * (P(ix.hand_tip[s]) - P(ix.wrist[s])));
@@ -120,8 +121,7 @@ void limb_features(const LimbFeatureIndex& ix, const float* pos, float* out) {
     *out++ = float(std::isfinite(upper.dot(fore)) ? upper.dot(fore) : 0.0);
     // Arm total twist (upper arm + forearm): the hand plane swung onto the upper arm against the
     // rest reference; defined with a straight elbow too, where the split is not.
-    angle_about(upper, swing(Vector3d(lateral, 0, 0), upper, Vector3d(0, 0, 1)), swing(hand, upper, thumb_across), spread,
-                out);
+    angle_about(upper, rest_ref, swing(hand, upper, thumb_across), spread, out);
   }
   for (int s = 0; s < 2; ++s) {
     // The thigh's rest direction: 20 deg outwards from straight down, as Acclaim/CMU skeletons

@@ -37,7 +37,7 @@ class ModelRuntime {
   int window() const { return window_; }
   int keypoints() const { return int(set_.keypoints.size()); }
   int dim() const { return dim_; }                       // position values per frame (K*3 or K*2)
-  int features_per_frame() const { return (velocities_ ? 2 * dim_ : dim_) + (limb_frames_ ? kLimbFeatures : 0); }
+  int features_per_frame() const { return int(train::features_per_frame(dim_, velocities_, limb_frames_)); }
   int outputs() const { return task_ == Task::Lift ? 3 * keypoints() : 8; }  // decoded values
   const data::KeypointSet& keypoint_set() const { return set_; }
   nn::Network<float>& network() { return *net_; }

@@ -217,10 +217,12 @@ TrainResult train_run(const TrainOptions& o) {
     for (int64_t b = 0; b < steps_per_epoch; ++b) {
       make_batch(tr, norm, order.data() + b * B, B, aug.any() ? &aug : nullptr, &rng, xb, yb, wb,
                  cfg.straight_total ? &totals : nullptr);
-      if (cfg.straight_total) supervise_straight_totals(tr, net.forward(xb, nn::Mode::Infer, cfg.window), totals, yb, wb);
       double l;
       try {
-        l = double(trainer.step(xb, yb, cfg.window, &wb));
+        // The straight-elbow targets depend on this very forward's prediction.
+        const nn::Mat<float>& pred = trainer.forward(xb, cfg.window);
+        if (cfg.straight_total) supervise_straight_totals(tr, pred, totals, yb, wb);
+        l = double(trainer.learn(yb, &wb));
       } catch (const nn::NonFiniteLoss& e) {
         progress.update("", true);
         throw std::runtime_error(std::string(e.what()) + "; stopped in epoch " + std::to_string(epoch) +

@@ -67,7 +67,7 @@ struct SampleSet {
   int root = -1;                 // keypoint excluded from lift targets (-1: none)
 
   int64_t frames() const { return P.cols(); }
-  int features_per_frame() const { return (velocities ? 2 * dim : dim) + (limb_frames ? kLimbFeatures : 0); }
+  int features_per_frame() const { return int(train::features_per_frame(dim, velocities, limb_frames)); }
 };
 
 struct SampleFilter {
