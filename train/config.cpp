@@ -91,7 +91,7 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
   }
   if (j.contains("augment")) {
     const json& a = j.at("augment");
-    only_keys(a, origin, "augment", {"mirror", "scale", "noise", "yaw_deg", "twist_deg", "twist_p", "view_deg"});
+    only_keys(a, origin, "augment", {"mirror", "scale", "noise", "yaw_deg", "twist_deg", "twist_p", "view_deg", "bone_scale"});
     c.mirror = get<bool>(a, "mirror", false, origin);
     if (a.contains("scale")) {
       const auto s = get<std::vector<double>>(a, "scale", {}, origin);
@@ -110,6 +110,9 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
     c.view_deg = get<double>(a, "view_deg", 0.0, origin);
     if (!(c.view_deg >= 0 && c.view_deg <= 180)) bad(origin, "augment.view_deg must be in [0, 180]");
     if (c.view_deg > 0 && c.task == Task::Rot) bad(origin, "augment.view_deg needs camera views (task rot2d or lift)");
+    c.bone_scale = get<double>(a, "bone_scale", 0.0, origin);
+    if (!(c.bone_scale >= 0 && c.bone_scale < 0.5)) bad(origin, "augment.bone_scale must be in [0, 0.5)");
+    if (c.bone_scale > 0 && c.task == Task::Rot) bad(origin, "augment.bone_scale needs camera views (task rot2d or lift)");
   }
   if (!j.contains("network")) bad(origin, "needs \"network\"");
   c.network = j.at("network");

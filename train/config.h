@@ -28,7 +28,10 @@
 //             add it to the label, train/limb_features.h TwistChain),
 //             "view_deg": 0 (rot2d, lift: turn the person about the camera's vertical axis
 //             through the pelvis by a uniform angle in +-view_deg and project again with the
-//             camera's intrinsics: a new viewpoint per sample; lift targets turn alike)}
+//             camera's intrinsics: a new viewpoint per sample; lift targets turn alike),
+//             "bone_scale": 0 (rot2d, lift: scale each bone of the camera-frame skeleton by a
+//             uniform factor in 1 +- bone_scale, the same for a left/right pair, and project
+//             again: new body proportions per sample; lift targets follow the new skeleton)}
 //   "network": an nn/builder.h architecture; the outermost "in" and the last layer's
 //             "out": "auto" are filled in from the data. Or {"martinez": {"width": 1024,
 //             "blocks": 2, "dropout": 0.5, "max_norm": 1, "batchnorm": true}}.
@@ -59,7 +62,7 @@ struct RunConfig {
   std::string scale = "none";
   bool mask_jumps = true, mask_singular = false, mask_missing = true, straight_total = false;
   bool mirror = false;
-  double scale_min = 1, scale_max = 1, noise = 0, yaw_deg = 0, twist_deg = 0, twist_p = 0.5, view_deg = 0;
+  double scale_min = 1, scale_max = 1, noise = 0, yaw_deg = 0, twist_deg = 0, twist_p = 0.5, view_deg = 0, bone_scale = 0;
   nlohmann::json network;
   std::string loss;
   nn::OptimConfig optim;

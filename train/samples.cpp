@@ -41,6 +41,37 @@ double median_torso(const std::vector<float>& kp3, int T, int K, const data::Key
   return d[d.size() / 2];
 }
 
+constexpr int kMaxBoneGroups = 64;
+
+// The bone augmentation's tree: breadth first over the set's edges from the origin (or the left
+// hip when the origin is the mid-hips). Every keypoint must hang from it.
+void bone_tree(SampleSet& s) {
+  const int K = s.set.size();
+  const int start = s.set.origin >= 0 ? s.set.origin : s.set.left_hip;
+  std::vector<int> parent(size_t(K), -2), group_of(size_t(K), -1), queue{start};
+  parent[size_t(start)] = -1;
+  for (size_t i = 0; i < queue.size(); ++i)
+    for (const auto& [a, b] : s.set.edges) {
+      const int u = queue[i], v = a == u ? b : b == u ? a : -1;
+      if (v < 0 || parent[size_t(v)] != -2) continue;
+      parent[size_t(v)] = u;
+      queue.push_back(v);
+    }
+  if (int(queue.size()) != K)
+    throw std::invalid_argument("augment.bone_scale: the edges of keypoint set '" + s.set.name +
+                                "' do not connect every keypoint to its origin");
+  int groups = 0;
+  for (size_t i = 1; i < queue.size(); ++i) {
+    const int k = queue[i], m = s.set.mirror[size_t(k)];
+    if (group_of[size_t(m)] < 0) group_of[size_t(m)] = groups++;
+    group_of[size_t(k)] = group_of[size_t(m)];
+    s.bone_child.push_back(k);
+    s.bone_parent.push_back(parent[size_t(k)]);
+    s.bone_group.push_back(group_of[size_t(k)]);
+  }
+  if (groups > kMaxBoneGroups) throw std::invalid_argument("augment.bone_scale: keypoint set has too many bones");
+}
+
 }  // namespace
 
 std::vector<std::string> dataset_subjects(const std::vector<std::string>& datasets) {
@@ -131,7 +162,9 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
   s.arm_total_twist.setConstant(2, angles ? F : 0, kNaN);
   s.TW.setZero(2, cfg.straight_total ? F : 0);
   s.root_relative_2d = cfg.root_relative_2d;
-  s.C3.resize(cfg.view_deg > 0 ? 3 * K : 0, cfg.view_deg > 0 ? F : 0);
+  const bool reproject = cfg.view_deg > 0 || cfg.bone_scale > 0;
+  s.C3.resize(reproject ? 3 * K : 0, reproject ? F : 0);
+  if (cfg.bone_scale > 0) bone_tree(s);
   s.frame_stream.resize(size_t(F));
   s.frame_seq.resize(size_t(F));
   s.frame_index.resize(size_t(F));
@@ -238,6 +271,7 @@ Augment augment_from(const RunConfig& c) {
   a.twist_rad = c.twist_deg * M_PI / 180;
   a.twist_p = c.twist_p;
   a.view_rad = c.view_deg * M_PI / 180;
+  a.bone_scale = c.bone_scale;
   return a;
 }
 
@@ -246,26 +280,42 @@ namespace {
 // Window features of sample frame g into column block xb (features x window), raw units.
 // Augmentation parameters are per sample: mirror, scale, yaw, noise from rng.
 struct SampleAug {
-  bool mirror = false, twist = false, view = false;
+  bool mirror = false, twist = false, view = false, bones = false;  // view: project again
   double scale = 1, cos_yaw = 1, sin_yaw = 0;
   double turn[kLimbs] = {};  // twist augmentation per limb, radians
   Eigen::Matrix3d view_R = Eigen::Matrix3d::Identity();  // view augmentation: camera-frame turn
+  double bone[kMaxBoneGroups] = {};  // bone augmentation: length factor per bone group
 };
 
-// The view augmentation's 2D keypoints of frame f: its camera-frame keypoints turned by a.view_R
-// about that frame's own pelvis (the person faces another way along the same path; turning a
-// window's frames about one pivot would swing a fast walker's other frames metres away, behind
-// the camera), projected with the stream's camera (distortion included), root-relative when the
-// set is. A frame that still projects to a non-finite point keeps its source 2D. out: K x 2.
+// Frame f's camera-frame keypoints as the view and bone augmentations change them: each bone
+// scaled by its group's factor (the tree's root stays), then the body turned by a.view_R about
+// its own pelvis (the person faces another way along the same path; turning a window's frames
+// about one pivot would swing a fast walker's other frames metres away, behind the camera).
+void reshaped(const SampleSet& s, int64_t f, const SampleAug& a, std::vector<Eigen::Vector3d>& pts) {
+  const int K = int(s.keypoint_names.size());
+  pts.resize(size_t(K));
+  for (int k = 0; k < K; ++k) pts[size_t(k)] = Eigen::Vector3d(s.C3(3 * k, f), s.C3(3 * k + 1, f), s.C3(3 * k + 2, f));
+  if (a.bones) {
+    thread_local std::vector<Eigen::Vector3d> src;
+    src = pts;
+    for (size_t i = 0; i < s.bone_child.size(); ++i) {
+      const int c = s.bone_child[i], p = s.bone_parent[i];
+      pts[size_t(c)] = pts[size_t(p)] + a.bone[s.bone_group[i]] * (src[size_t(c)] - src[size_t(p)]);
+    }
+  }
+  const Eigen::Vector3d pivot = data::pelvis_centre(pts.data(), s.set);
+  for (auto& p : pts) p = pivot + a.view_R * (p - pivot);
+}
+
+// The reshaped frame's 2D keypoints: projected with the stream's camera (distortion included),
+// root-relative when the set is. A frame that still projects to a non-finite point keeps its
+// source 2D. out: K x 2.
 void turned_view(const SampleSet& s, int64_t f, const SampleAug& a, double* out) {
   const int K = int(s.keypoint_names.size());
   thread_local std::vector<Eigen::Vector3d> pts;
   thread_local std::vector<Eigen::Vector2d> px;
-  pts.resize(size_t(K));
   px.resize(size_t(K));
-  for (int k = 0; k < K; ++k) pts[size_t(k)] = Eigen::Vector3d(s.C3(3 * k, f), s.C3(3 * k + 1, f), s.C3(3 * k + 2, f));
-  const Eigen::Vector3d pivot = data::pelvis_centre(pts.data(), s.set);
-  for (auto& p : pts) p = pivot + a.view_R * (p - pivot);
+  reshaped(s, f, a, pts);
   data::Camera cam = s.stream_cam[size_t(s.frame_stream[size_t(f)])];
   cam.R.setIdentity();  // the points are in the camera's frame already
   cam.T.setZero();
@@ -407,6 +457,10 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
         a.view = true;
         a.view_R = Eigen::AngleAxisd(rng->uniform(-aug->view_rad, aug->view_rad), Eigen::Vector3d::UnitY()).toRotationMatrix();
       }
+      if (aug->bone_scale > 0 && s.C3.size() && !s.bone_child.empty()) {
+        a.view = a.bones = true;
+        for (int b = 0; b < kMaxBoneGroups; ++b) a.bone[b] = rng->uniform(1 - aug->bone_scale, 1 + aug->bone_scale);
+      }
       if (aug->twist_rad > 0 && rng->uniform() < aug->twist_p) {
         a.twist = true;
         for (const TwistChain& c : s.twist_chains) a.turn[c.limb] = rng->uniform(-aug->twist_rad, aug->twist_rad);
@@ -418,8 +472,15 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
     }
     y.col(i) = s.Y.col(g);
     w.col(i) = s.W.col(g);
-    if (a.view && !angles)  // root-relative camera-frame targets turn with the person
+    if (a.bones && !angles) {  // root-relative camera-frame targets of the reshaped person
+      thread_local std::vector<Eigen::Vector3d> pts;
+      reshaped(s, g, a, pts);
+      const Eigen::Vector3d root = data::pelvis_centre(pts.data(), s.set);
+      for (int k = 0, r = 0; k < int(pts.size()); ++k)
+        if (k != s.root) y.col(i).segment<3>(3 * r++) = (pts[size_t(k)] - root).cast<float>();
+    } else if (a.view && !angles) {  // root-relative camera-frame targets turn with the person
       for (int r = 0; r + 2 < s.out; r += 3) y.col(i).segment<3>(r) = (a.view_R * y.col(i).segment<3>(r).cast<double>()).cast<float>();
+    }
     if (a.mirror) mirror_targets(s, y.col(i).data(), w.col(i).data());
     if (a.twist) turn_targets(s, a.turn, y.col(i).data());
     if (totals) {

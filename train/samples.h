@@ -58,6 +58,9 @@ struct SampleSet {
   // in that camera's frame (3K x F, metres) to turn and project again.
   std::vector<data::Camera> stream_cam;
   nn::Mat<float> C3;
+  // The bone augmentation's tree over the set's edges, from the origin outwards: bone_child[i]
+  // hangs from bone_parent[i] (parents come first); bone_group[i] is shared by a left/right pair.
+  std::vector<int> bone_child, bone_parent, bone_group;
   bool root_relative_2d = false;
   std::vector<SeqInfo> seqs;
   std::vector<int64_t> samples;  // global frame indices usable as samples
@@ -98,9 +101,11 @@ struct Normaliser {
 
 struct Augment {
   bool mirror = false;
-  double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0, twist_rad = 0, twist_p = 0.5, view_rad = 0;
+  double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0, twist_rad = 0, twist_p = 0.5, view_rad = 0,
+         bone_scale = 0;
   bool any() const {
-    return mirror || scale_min != 1 || scale_max != 1 || noise > 0 || yaw_rad > 0 || twist_rad > 0 || view_rad > 0;
+    return mirror || scale_min != 1 || scale_max != 1 || noise > 0 || yaw_rad > 0 || twist_rad > 0 || view_rad > 0 ||
+           bone_scale > 0;
   }
 };
 Augment augment_from(const RunConfig& c);

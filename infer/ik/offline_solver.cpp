@@ -60,6 +60,31 @@ struct Cholmod {
   ~Cholmod() { cholmod_finish(&c); }
 };
 
+// RAII for one CHOLMOD object: freed by its cholmod_free_* when the holder goes, so every error
+// path is a plain throw.
+template <class T, int (*Free)(T**, cholmod_common*)>
+struct Held {
+  T* p = nullptr;
+  cholmod_common* c;
+  explicit Held(Cholmod& cm, T* q = nullptr) : p(q), c(&cm.c) {}
+  Held(const Held&) = delete;
+  Held& operator=(const Held&) = delete;
+  ~Held() { reset(); }
+  void reset(T* q = nullptr) {
+    if (p) Free(&p, c);
+    p = q;
+  }
+  T* get() const { return p; }
+  T* operator->() const { return p; }
+};
+using HeldTriplet = Held<cholmod_triplet, cholmod_free_triplet>;
+using HeldSparse = Held<cholmod_sparse, cholmod_free_sparse>;
+using HeldDense = Held<cholmod_dense, cholmod_free_dense>;
+using HeldFactor = Held<cholmod_factor, cholmod_free_factor>;
+
+// The largest joint step one frame allows: the velocity limit (scaled) times the frame time.
+double step_limit(const OfflineSettings& s, const Joint& j) { return s.velocity_scale * j.velocity * s.dt; }
+
 // Per-frame dense normal-equation block H_t, g_t of the task terms at the current state.
 void frame_terms(const RobotModel& m, RobotData& d, const IkTasks& tasks, const RetargetRecord& rec, int t,
                  const OfflineSettings& s, const Trajectory& tr, Eigen::MatrixXd& H, Eigen::VectorXd& g,
@@ -206,7 +231,7 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
   // pattern is the same at every iteration and the symbolic analysis is done once).
   const size_t nnz = size_t(T) * nv * (nv + 1) / 2 + size_t(kBand) * T * nv;
   Cholmod cm;
-  cholmod_factor* L = nullptr;
+  HeldFactor L(cm);
   RobotData d(m);
   Eigen::MatrixXd H(nv, nv), J3(3, nv), J6(6, nv);
   Eigen::VectorXd g(nv);
@@ -235,7 +260,7 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
         for (int i = 0; i < nq; ++i) {
           const Joint& j = m.joints[i];
           if (j.velocity <= 0) continue;
-          const double lim = s.velocity_limit_margin * s.velocity_scale * j.velocity * s.dt;
+          const double lim = s.velocity_limit_margin * step_limit(s, j);
           const double dq = tr.q(i, t) - tr.q(i, t - 1);
           if (std::abs(dq) <= lim) continue;
           const double e = dq - std::copysign(lim, dq), w = s.velocity_limit_weight;
@@ -246,7 +271,8 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
           grad[t][v] -= w * e;
           grad[t - 1][v] += w * e;
         }
-    cholmod_triplet* Tr = cholmod_allocate_triplet(n, n, nnz, 1, CHOLMOD_REAL, &cm.c);
+    HeldTriplet Tr(cm, cholmod_allocate_triplet(n, n, nnz, 1, CHOLMOD_REAL, &cm.c));
+    if (!Tr.get()) throw std::runtime_error("offline solve: CHOLMOD could not allocate the normal equations");
     auto* ti = static_cast<int*>(Tr->i);
     auto* tj = static_cast<int*>(Tr->j);
     auto* tx = static_cast<double*>(Tr->x);
@@ -268,13 +294,11 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
           put(long(t) * nv + c, long(std::min(t + o, T - 1)) * nv + c, t + o < T ? band[o](c, t) : 0.0);
     }
     Tr->nnz = k;
-    cholmod_sparse* A = cholmod_triplet_to_sparse(Tr, k, &cm.c);
-    cholmod_free_triplet(&Tr, &cm.c);
-    if (!A) {
-      cholmod_free_factor(&L, &cm.c);
-      throw std::runtime_error("offline solve: CHOLMOD could not assemble the normal equations");
-    }
-    if (!L) L = cholmod_analyze(A, &cm.c);
+    HeldSparse A(cm, cholmod_triplet_to_sparse(Tr.get(), k, &cm.c));
+    Tr.reset();
+    if (!A.get()) throw std::runtime_error("offline solve: CHOLMOD could not assemble the normal equations");
+    if (!L.get()) L.reset(cholmod_analyze(A.get(), &cm.c));
+    if (!L.get()) throw std::runtime_error("offline solve: CHOLMOD analysis failed (status " + std::to_string(cm.c.status) + ")");
     // where each variable's diagonal entry sits in A (upper triangle, by column)
     const auto* Ap = static_cast<const int*>(A->p);
     const auto* Ai = static_cast<const int*>(A->i);
@@ -283,14 +307,11 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
       diag_at[c] = -1;
       for (int q = Ap[c]; q < Ap[c + 1]; ++q)
         if (Ai[q] == c) diag_at[c] = q;
-      if (diag_at[c] < 0) {  // cannot happen: every diagonal entry is written (maybe as 0)
-        cholmod_free_sparse(&A, &cm.c);
-        cholmod_free_factor(&L, &cm.c);
+      if (diag_at[c] < 0)  // cannot happen: every diagonal entry is written (maybe as 0)
         throw std::logic_error("offline solve: missing diagonal entry");
-      }
       diag0[c] = Ax[diag_at[c]];
     }
-    cholmod_dense* rhs = cholmod_zeros(n, 1, CHOLMOD_REAL, &cm.c);
+    HeldDense rhs(cm, cholmod_zeros(n, 1, CHOLMOD_REAL, &cm.c));
     auto* rx = static_cast<double*>(rhs->x);
     for (int t = 0; t < T; ++t) Eigen::Map<Eigen::VectorXd>(rx + long(t) * nv, nv) = grad[t];
     // Position limits and locked joints, an active set: a joint the step would take past a
@@ -307,10 +328,11 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
         else if (pinned[c] == kPinUpper) pin_step[c] = j.upper - tr.q(i, t);
         else if (pinned[c] == kPinHeld) pin_step[c] = 0;
       }
-    cholmod_dense* X = nullptr;
-    cholmod_dense* F = cholmod_zeros(n, 1, CHOLMOD_REAL, &cm.c);
+    HeldDense X(cm), F(cm, cholmod_zeros(n, 1, CHOLMOD_REAL, &cm.c));
+    if (!rhs.get() || !F.get()) throw std::runtime_error("offline solve: CHOLMOD could not allocate a vector");
     for (int round = 0;; ++round) {
-      cholmod_dense* R = cholmod_copy_dense(rhs, &cm.c);
+      HeldDense R(cm, cholmod_copy_dense(rhs.get(), &cm.c));
+      if (!R.get()) throw std::runtime_error("offline solve: CHOLMOD could not allocate a vector");
       auto* Rx = static_cast<double*>(R->x);
       for (long c = 0; c < n; ++c) {
         Ax[diag_at[c]] = diag0[c];
@@ -318,32 +340,18 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
         Ax[diag_at[c]] += kPin;
         Rx[c] += kPin * pin_step[c];
       }
-      cholmod_factorize(A, L, &cm.c);
-      if (cm.c.status != CHOLMOD_OK) {
-        cholmod_free_dense(&R, &cm.c);
-        cholmod_free_dense(&F, &cm.c);
-        cholmod_free_dense(&rhs, &cm.c);
-        cholmod_free_sparse(&A, &cm.c);
-        cholmod_free_factor(&L, &cm.c);
+      cholmod_factorize(A.get(), L.get(), &cm.c);
+      if (cm.c.status != CHOLMOD_OK)
         throw std::runtime_error("offline solve: CHOLMOD factorisation failed (status " + std::to_string(cm.c.status) + ")");
-      }
-      if (X) cholmod_free_dense(&X, &cm.c);
-      X = cholmod_solve(CHOLMOD_A, L, R, &cm.c);
-      cholmod_free_dense(&R, &cm.c);
-      if (!X) {
-        cholmod_free_dense(&F, &cm.c);
-        cholmod_free_dense(&rhs, &cm.c);
-        cholmod_free_sparse(&A, &cm.c);
-        cholmod_free_factor(&L, &cm.c);
-        throw std::runtime_error("offline solve: CHOLMOD solve failed (status " + std::to_string(cm.c.status) + ")");
-      }
+      X.reset(cholmod_solve(CHOLMOD_A, L.get(), R.get(), &cm.c));
+      if (!X.get()) throw std::runtime_error("offline solve: CHOLMOD solve failed (status " + std::to_string(cm.c.status) + ")");
       if (round >= s.limit_rounds) break;
       const auto* xs = static_cast<const double*>(X->x);
       // multipliers: F = A0 x - rhs (A0: without the pins)
       for (long c = 0; c < n; ++c) Ax[diag_at[c]] = diag0[c];
       std::copy(rx, rx + n, static_cast<double*>(F->x));
       double alpha[2] = {1, 0}, beta[2] = {-1, 0};
-      cholmod_sdmult(A, 0, alpha, beta, X, F, &cm.c);
+      cholmod_sdmult(A.get(), 0, alpha, beta, X.get(), F.get(), &cm.c);
       const auto* fx = static_cast<const double*>(F->x);
       bool changed = false;
       for (int t = 0; t < T; ++t)
@@ -365,7 +373,6 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
         }
       if (!changed) break;
     }
-    cholmod_free_dense(&F, &cm.c);
     const auto* xx = static_cast<const double*>(X->x);
     double max_step = 0;
     for (long i = 0; i < n; ++i) max_step = std::max(max_step, std::abs(xx[i]));
@@ -383,18 +390,14 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
       tr.base[t] = st.base;
       tr.q.col(t) = st.q;
     }
-    cholmod_free_dense(&X, &cm.c);
-    cholmod_free_dense(&rhs, &cm.c);
-    cholmod_free_sparse(&A, &cm.c);
     if (max_step < 1e-7) break;
   }
-  cholmod_free_factor(&L, &cm.c);
   // Velocity limits as hard bounds: clip every step forwards in time.
   for (int t = 1; t < T; ++t)
     for (int i = 0; i < nq; ++i) {
       const Joint& j = m.joints[i];
       if (j.velocity <= 0) continue;
-      const double step = s.velocity_scale * j.velocity * s.dt;
+      const double step = step_limit(s, j);
       tr.q(i, t) = std::clamp(tr.q(i, t), tr.q(i, t - 1) - step, tr.q(i, t - 1) + step);
       if (j.bounded) tr.q(i, t) = std::clamp(tr.q(i, t), j.lower, j.upper);
     }

@@ -98,7 +98,7 @@ HumanScaler::HumanScaler(const RobotModel& model, const RetargetMap& map, const 
   for (size_t c = 0; c < map.contacts.size(); ++c) {
     if (!contact_kp_[c].empty()) continue;
     for (size_t o = 0; o < map.contacts.size() && contact_kp_[c].empty(); ++o)
-      if (o != c && map.contacts[o].link_index == map.contacts[c].link_index) contact_kp_[c] = contact_kp_[o];
+      if (map.same_foot(o, c)) contact_kp_[c] = contact_kp_[o];
     if (contact_kp_[c].empty()) require(map.contacts[c].human[0], "contacts[" + std::to_string(c) + "]");
   }
   scale_.assign(P, 1.0);

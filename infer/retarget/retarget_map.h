@@ -71,6 +71,8 @@ struct RetargetMap {
   std::vector<MapPosition> positions;
   std::vector<MapDirection> directions;
   std::vector<MapContact> contacts;
+  // Two different contacts that are parts of one foot (heel and toe on the same link).
+  bool same_foot(size_t a, size_t b) const { return a != b && contacts[a].link_index == contacts[b].link_index; }
   std::vector<std::string> locked;
   std::map<std::string, double> posture;  // joint -> value (rad/m); others 0 clamped into limits
   double posture_weight = 1e-3;

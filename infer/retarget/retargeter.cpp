@@ -150,15 +150,15 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
 // its own keypoint is, so a raised heel follows the human. Standing on one foot, though, the
 // foot is flat: a part alone is a segment, no polygon for the CoM to be inside of.
 void Retargeter::flat_single_support() {
-  int link = -1;  // the one foot down, if only one is
+  int down = -1;  // a part of the one foot down, if only one is
   for (size_t c = 0; c < tasks_.contacts.size(); ++c) {
     if (!human_down_[c]) continue;
-    if (link >= 0 && tasks_.contacts[c].link != link) return;  // two feet down
-    link = tasks_.contacts[c].link;
+    if (down >= 0 && !map_.same_foot(c, size_t(down))) return;  // two feet down
+    if (down < 0) down = int(c);
   }
-  if (link < 0) return;
+  if (down < 0) return;
   for (size_t c = 0; c < tasks_.contacts.size(); ++c)
-    if (tasks_.contacts[c].link == link) human_down_[c] = 1;
+    if (map_.same_foot(c, size_t(down))) human_down_[c] = 1;
 }
 
 IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkState& state, const double* support) {
@@ -187,7 +187,8 @@ IkReport Retargeter::step(const Eigen::Vector3d* k, const double* twists, IkStat
     // A part of a foot whose other part is held lands where the foot is (the anchors of one foot
     // must stay rigidly consistent).
     bool foot_held = false;
-    for (const ContactTask& o : tasks_.contacts) foot_held |= &o != &ct && o.link == ct.link && o.in_contact && o.anchored;
+    for (size_t o = 0; o < tasks_.contacts.size(); ++o)
+      foot_held |= map_.same_foot(o, c) && tasks_.contacts[o].in_contact && tasks_.contacts[o].anchored;
     if (down && have_prev_ && map_.touchdown_distance > 0 && !ct.anchored && !foot_held && pi >= 0 && tasks_.positions[pi].active) {
       const PositionTask& p = tasks_.positions[pi];
       const Pose& foot = solver_.data().link_pose[p.link];

@@ -182,6 +182,8 @@ TEST(TrainRun, ClearErrors) {
             std::string::npos);
   EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"mask\": {\"straight_total\": true}").find("needs mask.singular"),
             std::string::npos);
+  EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"augment\": {\"bone_scale\": 0.1}").find("needs camera views"),
+            std::string::npos);
   EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"augment\": {\"view_deg\": 30}").find("needs camera views"),
             std::string::npos);
   const std::string h36m = error_of([&] { train::LimbFeatureIndex::from(data::load_keypoint_set("h36m17")); });
@@ -313,62 +315,126 @@ TEST(Samples, AugmentedBatchesStayInRange) {
   EXPECT_TRUE(yy.allFinite());
 }
 
-// The view augmentation shows the person from another side: the turned 2D inputs are exactly the
-// projection of the turned 3D targets (placed at the unmoved pelvis) through the same camera.
-TEST(Samples, ViewAugmentationProjectsTheTurnedTargets) {
-  test::TempDir d;
-  const std::string c = R"({"task": "lift", "augment": {"view_deg": 180}, "normalise_outputs": false,
-    "network": {"type": "sequential", "layers": [{"type": "linear", "out": "auto"}]}})";
-  const train::RunConfig cfg = train::load_run_config(test::write_config(d, "c.json", c));
-  const train::SampleSet s = train::load_samples({test::generated_dataset()}, {"s1"}, cfg);
-  ASSERT_EQ(s.C3.cols(), s.frames());
-  train::Normaliser n;  // identity: raw pixels in, raw metres out
-  n.in_mean = nn::Vec<float>::Zero(s.features_per_frame());
-  n.in_std = nn::Vec<float>::Ones(s.features_per_frame());
-  const int64_t N = 200;
-  std::vector<int64_t> idx;
-  for (int64_t i = 0; i < N; ++i) idx.push_back(s.samples[size_t(i * 37 % int64_t(s.samples.size()))]);
-  nn::Mat<float> x0, y0, w0, x, y, w;
-  make_batch(s, n, idx.data(), N, nullptr, nullptr, x0, y0, w0);
-  const train::Augment a = train::augment_from(cfg);
-  nn::Rng rng(4);
-  make_batch(s, n, idx.data(), N, &a, &rng, x, y, w);
+namespace {
+
+// Frame g's lift targets (root-relative, camera frame) as absolute camera-frame points: the
+// root at the unmoved pelvis of the stored frame. Index = keypoint.
+std::vector<Eigen::Vector3d> target_points(const train::SampleSet& s, int64_t g, const nn::Mat<float>& y, int64_t i) {
   const int K = int(s.keypoint_names.size());
-  double worst = 0, moved = 0;
-  for (int64_t i = 0; i < N; ++i) {
-    const int64_t g = idx[size_t(i)];
-    std::vector<Eigen::Vector3d> frame(static_cast<size_t>(K)), turned;
-    for (int k = 0; k < K; ++k) frame[size_t(k)] = Eigen::Vector3d(s.C3(3 * k, g), s.C3(3 * k + 1, g), s.C3(3 * k + 2, g));
-    const Eigen::Vector3d pelvis = data::pelvis_centre(frame.data(), s.set);
-    std::vector<int> kp;
-    for (int k = 0, r = 0; k < K; ++k) {
-      if (k == s.root) continue;
-      turned.push_back(pelvis + Eigen::Vector3d(y(3 * r, i), y(3 * r + 1, i), y(3 * r + 2, i)).cast<double>());
-      kp.push_back(k);
-      ++r;
-    }
-    data::Camera cam = s.stream_cam[size_t(s.frame_stream[size_t(g)])];
+  std::vector<Eigen::Vector3d> frame(static_cast<size_t>(K));
+  for (int k = 0; k < K; ++k) frame[size_t(k)] = Eigen::Vector3d(s.C3(3 * k, g), s.C3(3 * k + 1, g), s.C3(3 * k + 2, g));
+  const Eigen::Vector3d pelvis = data::pelvis_centre(frame.data(), s.set);
+  std::vector<Eigen::Vector3d> out(static_cast<size_t>(K), pelvis);
+  for (int k = 0, r = 0; k < K; ++k)
+    if (k != s.root) out[size_t(k)] = pelvis + Eigen::Vector3d(y(3 * r, i), y(3 * r + 1, i), y(3 * r + 2, i)).cast<double>(), ++r;
+  return out;
+}
+
+// Largest distance (pixels) between a batch's raw 2D inputs and the projection of its targets
+// (target_points) through the sample's camera; `moved`: largest shift of the inputs from x0's.
+double worst_reprojection(const train::SampleSet& s, const std::vector<int64_t>& idx, const nn::Mat<float>& x,
+                          const nn::Mat<float>& y, const nn::Mat<float>& x0, double& moved) {
+  double worst = 0;
+  moved = 0;
+  for (size_t i = 0; i < idx.size(); ++i) {
+    const std::vector<Eigen::Vector3d> pts = target_points(s, idx[i], y, int64_t(i));
+    data::Camera cam = s.stream_cam[size_t(s.frame_stream[size_t(idx[i])])];
     cam.R.setIdentity();
     cam.T.setZero();
-    std::vector<Eigen::Vector2d> px(turned.size());
-    data::project(cam, turned.data(), turned.size(), px.data());
-    for (size_t j = 0; j < kp.size(); ++j) {
-      const Eigen::Vector2d in(x(2 * kp[j], i), x(2 * kp[j] + 1, i)), in0(x0(2 * kp[j], i), x0(2 * kp[j] + 1, i));
-      worst = std::max(worst, (in - px[j]).norm());
+    std::vector<Eigen::Vector2d> px(pts.size());
+    data::project(cam, pts.data(), pts.size(), px.data());
+    for (size_t k = 0; k < pts.size(); ++k) {
+      const Eigen::Vector2d in(x(2 * k, i), x(2 * k + 1, i)), in0(x0(2 * k, i), x0(2 * k + 1, i));
+      worst = std::max(worst, (in - px[k]).norm());
       moved = std::max(moved, (in - in0).norm());
     }
   }
-  EXPECT_LT(worst, 0.05) << "pixels";
+  return worst;
+}
+
+// A lift config with one augmentation, identity normalisation (raw pixels in, raw metres out)
+// and N spread samples of the generated dataset's subject s1.
+struct LiftAugCase {
+  test::TempDir d;
+  std::string config;
+  train::RunConfig cfg;
+  train::SampleSet s;
+  train::Normaliser n;
+  std::vector<int64_t> idx;
+  explicit LiftAugCase(const std::string& augment, int64_t N = 200)
+      : config(R"({"task": "lift", "augment": )" + augment + R"(, "normalise_outputs": false,
+    "network": {"type": "sequential", "layers": [{"type": "linear", "out": "auto"}]}})"),
+        cfg(train::load_run_config(test::write_config(d, "c.json", config))),
+        s(train::load_samples({test::generated_dataset()}, {"s1"}, cfg)) {
+    n.in_mean = nn::Vec<float>::Zero(s.features_per_frame());
+    n.in_std = nn::Vec<float>::Ones(s.features_per_frame());
+    for (int64_t i = 0; i < N; ++i) idx.push_back(s.samples[size_t(i * 37 % int64_t(s.samples.size()))]);
+  }
+};
+
+}  // namespace
+
+// The view augmentation shows the person from another side: the turned 2D inputs are exactly the
+// projection of the turned 3D targets (placed at the unmoved pelvis) through the same camera.
+TEST(Samples, ViewAugmentationProjectsTheTurnedTargets) {
+  LiftAugCase c(R"({"view_deg": 180})");
+  const train::SampleSet& s = c.s;
+  ASSERT_EQ(s.C3.cols(), s.frames());
+  const int64_t N = int64_t(c.idx.size());
+  nn::Mat<float> x0, y0, w0, x, y, w;
+  make_batch(s, c.n, c.idx.data(), N, nullptr, nullptr, x0, y0, w0);
+  const train::Augment a = train::augment_from(c.cfg);
+  nn::Rng rng(4);
+  make_batch(s, c.n, c.idx.data(), N, &a, &rng, x, y, w);
+  double moved = 0;
+  EXPECT_LT(worst_reprojection(s, c.idx, x, y, x0, moved), 0.05) << "pixels";
   EXPECT_GT(moved, 20.0) << "the views did turn";
   // the bone lengths of the targets are kept (a rigid turn)
   EXPECT_NEAR(y.colwise().norm().mean(), y0.colwise().norm().mean(), 1e-4);
   // long windows too: each frame turns about its own pelvis, so no frame swings behind the camera
-  std::string wide = c;
+  std::string wide = c.config;
   wide.replace(wide.find("\"task\": \"lift\""), 14, "\"task\": \"lift\", \"window\": 27");
   const train::SampleSet s27 = train::load_samples({test::generated_dataset()}, {"s1"},
-                                                   train::load_run_config(test::write_config(d, "w.json", wide)));
-  make_batch(s27, n, s27.samples.data(), N, &a, &rng, x, y, w);
+                                                   train::load_run_config(test::write_config(c.d, "w.json", wide)));
+  make_batch(s27, c.n, s27.samples.data(), N, &a, &rng, x, y, w);
   EXPECT_TRUE(x.allFinite() && y.allFinite());
+}
+
+// The bone augmentation gives the person new proportions: every bone of the targets is its
+// stored length times a factor in 1 +- bone_scale, the same factor for a left/right pair, and
+// the 2D inputs are the projection of those targets.
+TEST(Samples, BoneAugmentationProjectsTheReshapedTargets) {
+  LiftAugCase c(R"({"bone_scale": 0.2})");
+  const train::SampleSet& s = c.s;
+  ASSERT_FALSE(s.bone_child.empty());
+  const int64_t N = int64_t(c.idx.size());
+  nn::Mat<float> x0, y0, w0, x, y, w;
+  make_batch(s, c.n, c.idx.data(), N, nullptr, nullptr, x0, y0, w0);
+  const train::Augment a = train::augment_from(c.cfg);
+  nn::Rng rng(5);
+  make_batch(s, c.n, c.idx.data(), N, &a, &rng, x, y, w);
+  double moved = 0;
+  EXPECT_LT(worst_reprojection(s, c.idx, x, y, x0, moved), 0.05) << "pixels";
+  EXPECT_GT(moved, 2.0) << "the proportions did change";
+  const std::string names[][2] = {{"ElbowLeft", "WristLeft"}, {"ElbowRight", "WristRight"},
+                                  {"KneeLeft", "AnkleLeft"}, {"KneeRight", "AnkleRight"}};
+  double lo = 2, hi = 0, pair_gap = 0;
+  for (int64_t i = 0; i < N; ++i) {
+    const std::vector<Eigen::Vector3d> p = target_points(s, c.idx[size_t(i)], y, i), p0 = target_points(s, c.idx[size_t(i)], y0, i);
+    double ratio[4];
+    for (int b = 0; b < 4; ++b) {
+      const int u = s.set.find(names[b][0]), v = s.set.find(names[b][1]);
+      ratio[b] = (p[size_t(u)] - p[size_t(v)]).norm() / (p0[size_t(u)] - p0[size_t(v)]).norm();
+      lo = std::min(lo, ratio[b]);
+      hi = std::max(hi, ratio[b]);
+    }
+    pair_gap = std::max({pair_gap, std::abs(ratio[0] - ratio[1]), std::abs(ratio[2] - ratio[3])});
+  }
+  EXPECT_GE(lo, 0.8 - 1e-4);
+  EXPECT_LE(hi, 1.2 + 1e-4);
+  EXPECT_LT(hi - lo, 0.4 + 1e-4);
+  EXPECT_GT(hi - lo, 0.2) << "the factors vary";
+  EXPECT_LT(pair_gap, 1e-4) << "left and right bones keep one factor";
 }
 
 // The frame-by-frame runtime (what stickbot infer uses) gives what batched evaluation gives.
