@@ -361,15 +361,21 @@ struct LiftAugCase {
   train::SampleSet s;
   train::Normaliser n;
   std::vector<int64_t> idx;
-  explicit LiftAugCase(const std::string& augment, int64_t N = 200)
-      : config(R"({"task": "lift", "augment": )" + augment + R"(, "normalise_outputs": false,
+  train::Augment aug;
+  nn::Mat<float> x0, y0, w0, x, y, w;  // the batch of idx without (x0, ...) and with augmentation
+  explicit LiftAugCase(const std::string& augment_json, int64_t N = 200)
+      : config(R"({"task": "lift", "augment": )" + augment_json + R"(, "normalise_outputs": false,
     "network": {"type": "sequential", "layers": [{"type": "linear", "out": "auto"}]}})"),
         cfg(train::load_run_config(test::write_config(d, "c.json", config))),
         s(train::load_samples({test::generated_dataset()}, {"s1"}, cfg)) {
     n.in_mean = nn::Vec<float>::Zero(s.features_per_frame());
     n.in_std = nn::Vec<float>::Ones(s.features_per_frame());
     for (int64_t i = 0; i < N; ++i) idx.push_back(s.samples[size_t(i * 37 % int64_t(s.samples.size()))]);
+    make_batch(s, n, idx.data(), N, nullptr, nullptr, x0, y0, w0);
+    aug = train::augment_from(cfg);
   }
+  // x, y, w: the batch augmented with rng, which later calls may go on drawing from.
+  void augment(nn::Rng& rng) { make_batch(s, n, idx.data(), int64_t(idx.size()), &aug, &rng, x, y, w); }
 };
 
 }  // namespace
@@ -378,25 +384,21 @@ struct LiftAugCase {
 // projection of the turned 3D targets (placed at the unmoved pelvis) through the same camera.
 TEST(Samples, ViewAugmentationProjectsTheTurnedTargets) {
   LiftAugCase c(R"({"view_deg": 180})");
-  const train::SampleSet& s = c.s;
-  ASSERT_EQ(s.C3.cols(), s.frames());
-  const int64_t N = int64_t(c.idx.size());
-  nn::Mat<float> x0, y0, w0, x, y, w;
-  make_batch(s, c.n, c.idx.data(), N, nullptr, nullptr, x0, y0, w0);
-  const train::Augment a = train::augment_from(c.cfg);
+  ASSERT_EQ(c.s.C3.cols(), c.s.frames());
   nn::Rng rng(4);
-  make_batch(s, c.n, c.idx.data(), N, &a, &rng, x, y, w);
+  c.augment(rng);
   double moved = 0;
-  EXPECT_LT(worst_reprojection(s, c.idx, x, y, x0, moved), 0.05) << "pixels";
+  EXPECT_LT(worst_reprojection(c.s, c.idx, c.x, c.y, c.x0, moved), 0.05) << "pixels";
   EXPECT_GT(moved, 20.0) << "the views did turn";
   // the bone lengths of the targets are kept (a rigid turn)
-  EXPECT_NEAR(y.colwise().norm().mean(), y0.colwise().norm().mean(), 1e-4);
+  EXPECT_NEAR(c.y.colwise().norm().mean(), c.y0.colwise().norm().mean(), 1e-4);
   // long windows too: each frame turns about its own pelvis, so no frame swings behind the camera
   std::string wide = c.config;
   wide.replace(wide.find("\"task\": \"lift\""), 14, "\"task\": \"lift\", \"window\": 27");
   const train::SampleSet s27 = train::load_samples({test::generated_dataset()}, {"s1"},
                                                    train::load_run_config(test::write_config(c.d, "w.json", wide)));
-  make_batch(s27, c.n, s27.samples.data(), N, &a, &rng, x, y, w);
+  nn::Mat<float> x, y, w;
+  make_batch(s27, c.n, s27.samples.data(), int64_t(c.idx.size()), &c.aug, &rng, x, y, w);
   EXPECT_TRUE(x.allFinite() && y.allFinite());
 }
 
@@ -408,13 +410,11 @@ TEST(Samples, BoneAugmentationProjectsTheReshapedTargets) {
   const train::SampleSet& s = c.s;
   ASSERT_FALSE(s.bone_child.empty());
   const int64_t N = int64_t(c.idx.size());
-  nn::Mat<float> x0, y0, w0, x, y, w;
-  make_batch(s, c.n, c.idx.data(), N, nullptr, nullptr, x0, y0, w0);
-  const train::Augment a = train::augment_from(c.cfg);
   nn::Rng rng(5);
-  make_batch(s, c.n, c.idx.data(), N, &a, &rng, x, y, w);
+  c.augment(rng);
+  const nn::Mat<float>&y = c.y, &y0 = c.y0;
   double moved = 0;
-  EXPECT_LT(worst_reprojection(s, c.idx, x, y, x0, moved), 0.05) << "pixels";
+  EXPECT_LT(worst_reprojection(s, c.idx, c.x, y, c.x0, moved), 0.05) << "pixels";
   EXPECT_GT(moved, 2.0) << "the proportions did change";
   const std::string names[][2] = {{"ElbowLeft", "WristLeft"}, {"ElbowRight", "WristRight"},
                                   {"KneeLeft", "AnkleLeft"}, {"KneeRight", "AnkleRight"}};
