@@ -14,15 +14,23 @@ namespace stickbot::data {
 
 Eigen::Vector3d to_camera(const Camera& cam, const Eigen::Vector3d& X) { return cam.R * (X - cam.T); }
 
+double view_limit(const Camera& cam) {
+  return kViewMargin * 0.5 * std::hypot(double(cam.width), double(cam.height)) / std::min(cam.f[0], cam.f[1]);
+}
+
 void project(const Camera& cam, const Eigen::Vector3d* world, size_t n, Eigen::Vector2d* out) {
   std::vector<cv::Point3d> obj;
   std::vector<size_t> idx;
   obj.reserve(n);
   idx.reserve(n);
+  const double r_max = view_limit(cam);
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d x = to_camera(cam, world[i]);
     out[i].setConstant(NAN);
     if (!x.allFinite() || x.z() <= 1e-6) continue;
+    // Far outside the image the distortion polynomial no longer models a lens (it grows without
+    // bound and folds back): a camera does not see such a point.
+    if (x.head<2>().squaredNorm() > r_max * r_max * x.z() * x.z()) continue;
     obj.emplace_back(x.x(), x.y(), x.z());  // already in camera coordinates
     idx.push_back(i);
   }

@@ -6,7 +6,9 @@
 //   right, y down, z forward axes in world), T the camera centre in world (same length unit as the
 //   points, metres in datasets). f = (fx, fy), c = (cx, cy) in pixels; k = (k1, k2, k3) radial and
 //   p = (p1, p2) tangential distortion (OpenCV's model; cv::projectPoints does the projection).
-//   project: n world points -> n pixels; NaN input, or a point behind the camera, gives NaN.
+//   project: n world points -> n pixels; NaN input, a point behind the camera, or one far outside
+//   its view (the ray's angle tan > view_limit: kViewMargin times the image's half-diagonal over
+//   f, where the distortion polynomial stops modelling a lens) gives NaN.
 //   Camera JSON: {"cameras": [{"name", "R": 3x3, "T": [x,y,z], "f": [fx,fy], "c": [cx,cy],
 //   "k": [k1,k2,k3], "p": [p1,p2], "width", "height"}]}; a missing k/p means no distortion.
 //   sample_virtual_cameras: `count` cameras at azimuths spread evenly around the subject (random
@@ -31,6 +33,8 @@ struct Camera {
   int width = 1000, height = 1000;
 };
 
+constexpr double kViewMargin = 1.5;
+double view_limit(const Camera& cam);  // tan of the widest ray angle project() accepts
 void project(const Camera& cam, const Eigen::Vector3d* world, size_t n, Eigen::Vector2d* pixels);
 Eigen::Vector3d to_camera(const Camera& cam, const Eigen::Vector3d& world);
 

@@ -29,6 +29,29 @@ std::vector<float> to_float(const std::vector<double>& v) { return std::vector<f
 uint64_t name_seed(uint64_t seed, const std::string& name) { return seed * 0x9E3779B97F4A7C15ull ^ std::hash<std::string>{}(name); }
 
 // The part shared by skeletal and marker sources, from keypoints at the source rate on.
+// Frames in which a camera does not see some finite keypoint (behind it or far outside its view:
+// project() gives NaN, and lift/rot2d skip those frames), and the nearest keypoint depth.
+// kp, px: T x K.
+struct Unseen {
+  int frames = 0;
+  double nearest = INFINITY;
+};
+Unseen unseen_frames(const Camera& c, const std::vector<Eigen::Vector3d>& kp, const std::vector<Eigen::Vector2d>& px, int T,
+                     int K) {
+  Unseen u;
+  for (int t = 0; t < T; ++t) {
+    bool miss = false;
+    for (int k = 0; k < K; ++k) {
+      const size_t i = size_t(t) * size_t(K) + size_t(k);
+      if (!kp[i].allFinite()) continue;
+      miss |= !px[i].allFinite();
+      u.nearest = std::min(u.nearest, to_camera(c, kp[i]).z());
+    }
+    u.frames += miss;
+  }
+  return u;
+}
+
 void finish(Sequence& s, std::vector<Eigen::Vector3d> kp, double fps_src, const SequenceOptions& o, const Labels* labels) {
   const int K = o.set.size();
   const int T0 = int(kp.size() / size_t(K));
@@ -114,10 +137,15 @@ void finish(Sequence& s, std::vector<Eigen::Vector3d> kp, double fps_src, const 
   }
   std::mt19937_64 rng(name_seed(o.seed + 1, s.meta.name));
   std::vector<Eigen::Vector2d> px(kpr.size());
+  std::string unseen;  // cameras that miss the person in some frames
   for (const Camera& c : cams) {
     SequenceCamera sc;
     sc.camera = c;
     project(c, kpr.data(), kpr.size(), px.data());
+    const Unseen u = unseen_frames(c, kpr, px, T, K);
+    if (u.frames)
+      unseen += (unseen.empty() ? "" : ", ") + c.name + " " + std::to_string(u.frames) +
+                (u.nearest <= 0 ? " (the person passes behind it)" : "");
     add_pixel_noise(px.data(), px.size(), o.noise_px, rng);
     drop_keypoints(px.data(), px.size(), o.dropout, rng);
     sc.keypoints2d.resize(px.size() * 2);
@@ -130,6 +158,12 @@ void finish(Sequence& s, std::vector<Eigen::Vector3d> kp, double fps_src, const 
     }
     s.cameras.push_back(std::move(sc));
   }
+  // Virtual cameras stand 3-5 m from the clip's mean pelvis: a clip that travels far walks past them.
+  if (!unseen.empty())
+    s.warnings.push_back(s.meta.source + ": frames of " + std::to_string(T) + " in which a camera does not see the whole "
+                         "person (behind it or far outside its view): " + unseen +
+                         "; their 2D is missing and lift/rot2d skip them" +
+                         (o.real_cameras.empty() ? ". The clip travels far from its centre: use a larger --camera-distance" : ""));
 }
 
 }  // namespace

@@ -35,6 +35,23 @@ TEST(Camera, ProjectionMatchesTheDistortionModel) {
   EXPECT_FALSE(px[5].allFinite());
 }
 
+// Beyond view_limit the distortion polynomial is no lens model: the default camera's radial
+// factor at tan 2 maps a ray to 8x its angle. Such points are not seen.
+TEST(Camera, PointsFarOutsideTheViewAreNotSeen) {
+  const Camera c = VirtualCameraOptions::default_intrinsics();
+  const double lim = view_limit(c);
+  EXPECT_NEAR(lim, kViewMargin * 0.5 * std::hypot(1000.0, 1002.0) / 1144.0, 1e-12);  // 1000 x 1002 px, fy 1144
+  std::vector<Eigen::Vector3d> pts = {{0.98 * lim * 2, 0, 2}, {0, -0.98 * lim * 3, 3}, {1.02 * lim * 2, 0, 2},
+                                      {0.75 * lim * 2, 0.75 * lim * 2, 2}, {2, 0, 1}};
+  std::vector<Eigen::Vector2d> px(pts.size());
+  project(c, pts.data(), pts.size(), px.data());
+  EXPECT_LT((px[0] - by_hand(c, pts[0])).norm(), 1e-6);
+  EXPECT_LT((px[1] - by_hand(c, pts[1])).norm(), 1e-6);
+  EXPECT_FALSE(px[2].allFinite());
+  EXPECT_FALSE(px[3].allFinite()) << "the limit is on the ray's angle, not per axis";
+  EXPECT_FALSE(px[4].allFinite());
+}
+
 TEST(Camera, VirtualCamerasLookAtTheSubjectFromTheGivenRanges) {
   VirtualCameraOptions o;
   const Eigen::Vector3d target(1, 0.9, -2);

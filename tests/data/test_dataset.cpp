@@ -112,6 +112,27 @@ TEST(Sequence, GeneratedMotionThroughThePipeline) {
     for (size_t i = 0; i < c.keypoints3d_cam.size(); i += 3) EXPECT_GT(c.keypoints3d_cam[i + 2], 1.0);
 }
 
+// A clip that walks 12 m passes its virtual cameras (3-5 m from its mean pelvis): the frames a
+// camera does not see have no 2D, and the sequence says so and what to change.
+TEST(Sequence, CamerasTheClipWalksPastAreReported) {
+  SequenceMeta meta{"walk_01", "s1", "walk", "generated", "generator", "y"};
+  const Sequence slow = make_sequence(generated_clip(240, 120), generated_options(), meta);
+  for (const std::string& w : slow.warnings) EXPECT_EQ(w.find("does not see"), std::string::npos) << w;
+  SkeletalClip fast = generated_clip(480, 120);
+  for (int t = 0; t < fast.motion.frames; ++t) fast.motion.root_translation[t] = Eigen::Vector3d(3.0 * t / 120.0, 0.95, 0);
+  const Sequence s = make_sequence(fast, generated_options(), meta);
+  std::string warning;
+  for (const std::string& w : s.warnings)
+    if (w.find("does not see the whole person") != std::string::npos) warning = w;
+  ASSERT_FALSE(warning.empty());
+  EXPECT_NE(warning.find("--camera-distance"), std::string::npos) << warning;
+  EXPECT_NE(warning.find("frames of 120"), std::string::npos) << warning;
+  int missing = 0;
+  for (const auto& c : s.cameras)
+    for (float v : c.keypoints2d) missing += !std::isfinite(v);
+  EXPECT_GT(missing, 0);
+}
+
 TEST(Dataset, WriteReadBackAndAtomicity) {
   stickbot::test::TempDir tmp;
   const SequenceOptions o = generated_options();
