@@ -28,13 +28,12 @@ std::vector<float> to_float(const std::vector<double>& v) { return std::vector<f
 
 uint64_t name_seed(uint64_t seed, const std::string& name) { return seed * 0x9E3779B97F4A7C15ull ^ std::hash<std::string>{}(name); }
 
-// The part shared by skeletal and marker sources, from keypoints at the source rate on.
 // Frames in which a camera does not see some finite keypoint (behind it or far outside its view:
-// project() gives NaN, and lift/rot2d skip those frames), and the nearest keypoint depth.
+// project() gives NaN, and lift/rot2d skip those frames), and whether any keypoint is behind it.
 // kp, px: T x K.
 struct Unseen {
   int frames = 0;
-  double nearest = INFINITY;
+  bool behind = false;
 };
 Unseen unseen_frames(const Camera& c, const std::vector<Eigen::Vector3d>& kp, const std::vector<Eigen::Vector2d>& px, int T,
                      int K) {
@@ -45,13 +44,14 @@ Unseen unseen_frames(const Camera& c, const std::vector<Eigen::Vector3d>& kp, co
       const size_t i = size_t(t) * size_t(K) + size_t(k);
       if (!kp[i].allFinite()) continue;
       miss |= !px[i].allFinite();
-      u.nearest = std::min(u.nearest, to_camera(c, kp[i]).z());
+      u.behind |= to_camera(c, kp[i]).z() <= 0;
     }
     u.frames += miss;
   }
   return u;
 }
 
+// The part shared by skeletal and marker sources, from keypoints at the source rate on.
 void finish(Sequence& s, std::vector<Eigen::Vector3d> kp, double fps_src, const SequenceOptions& o, const Labels* labels) {
   const int K = o.set.size();
   const int T0 = int(kp.size() / size_t(K));
@@ -145,7 +145,7 @@ void finish(Sequence& s, std::vector<Eigen::Vector3d> kp, double fps_src, const 
     const Unseen u = unseen_frames(c, kpr, px, T, K);
     if (u.frames)
       unseen += (unseen.empty() ? "" : ", ") + c.name + " " + std::to_string(u.frames) +
-                (u.nearest <= 0 ? " (the person passes behind it)" : "");
+                (u.behind ? " (the person passes behind it)" : "");
     add_pixel_noise(px.data(), px.size(), o.noise_px, rng);
     drop_keypoints(px.data(), px.size(), o.dropout, rng);
     sc.keypoints2d.resize(px.size() * 2);

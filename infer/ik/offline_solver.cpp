@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "infer/ik/ik_solver.h"
 #include "infer/ik/support_polygon.h"
@@ -76,6 +77,10 @@ struct Held {
   }
   T* get() const { return p; }
   T* operator->() const { return p; }
+  // Throws when CHOLMOD returned no object (out of memory).
+  void require(const char* what) const {
+    if (!p) throw std::runtime_error(std::string("offline solve: CHOLMOD could not allocate ") + what);
+  }
 };
 using HeldTriplet = Held<cholmod_triplet, cholmod_free_triplet>;
 using HeldSparse = Held<cholmod_sparse, cholmod_free_sparse>;
@@ -272,7 +277,7 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
           grad[t - 1][v] += w * e;
         }
     HeldTriplet Tr(cm, cholmod_allocate_triplet(n, n, nnz, 1, CHOLMOD_REAL, &cm.c));
-    if (!Tr.get()) throw std::runtime_error("offline solve: CHOLMOD could not allocate the normal equations");
+    Tr.require("the normal equations");
     auto* ti = static_cast<int*>(Tr->i);
     auto* tj = static_cast<int*>(Tr->j);
     auto* tx = static_cast<double*>(Tr->x);
@@ -312,6 +317,7 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
       diag0[c] = Ax[diag_at[c]];
     }
     HeldDense rhs(cm, cholmod_zeros(n, 1, CHOLMOD_REAL, &cm.c));
+    rhs.require("a vector");
     auto* rx = static_cast<double*>(rhs->x);
     for (int t = 0; t < T; ++t) Eigen::Map<Eigen::VectorXd>(rx + long(t) * nv, nv) = grad[t];
     // Position limits and locked joints, an active set: a joint the step would take past a
@@ -329,10 +335,10 @@ void offline_refine(const RobotModel& m, const IkTasks& tasks, const RetargetRec
         else if (pinned[c] == kPinHeld) pin_step[c] = 0;
       }
     HeldDense X(cm), F(cm, cholmod_zeros(n, 1, CHOLMOD_REAL, &cm.c));
-    if (!rhs.get() || !F.get()) throw std::runtime_error("offline solve: CHOLMOD could not allocate a vector");
+    F.require("a vector");
     for (int round = 0;; ++round) {
       HeldDense R(cm, cholmod_copy_dense(rhs.get(), &cm.c));
-      if (!R.get()) throw std::runtime_error("offline solve: CHOLMOD could not allocate a vector");
+      R.require("a vector");
       auto* Rx = static_cast<double*>(R->x);
       for (long c = 0; c < n; ++c) {
         Ax[diag_at[c]] = diag0[c];
