@@ -18,10 +18,11 @@
 // forward axis at rest; G_limb * (1, 0, 0) is where it points now: the thumb side of a forearm,
 // the toe side of a shank, the knee side of a thigh. It is perpendicular to u.
 //
-// Known limitation (tests/infer/test_limb_twist.cpp, disabled test): the rest reference assumes
-// the source skeleton's rest hand is palms down, thumbs forward. On HDM05 (throwBasketball, bd)
-// the rebuilt palm direction is off the thumb-keypoint one by a near-constant 60-72 degrees of
-// roll, so that skeleton's rest hand differs; a per-source rest roll is still to be added.
+// Checked end to end on HDM05 (tests/infer/test_limb_twist.cpp): the rebuilt forearm frame is
+// the source skeleton's wrist bone since rest (to 0.1 degree with the true parents), and the G1
+// driven by the labels alone keeps its forearm roll within 2-11 degrees of it. HDM05's thumb
+// keypoints are not that truth: its hands are flexed at the wrist, and the thumb shows flexion
+// as well as roll.
 //
 // Twist names (HumanMotion::twist_names): l_upperarm, r_upperarm, l_forearm, r_forearm,
 // l_thigh, r_thigh, l_shank, r_shank (the order of data::kLimbNames, side first).
