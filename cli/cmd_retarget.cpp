@@ -27,7 +27,7 @@ using namespace stickbot::infer;
 struct RetargetCliOptions {
   std::string input, asf, sequence, robot, map, out, format = "unitree-csv", metrics, scaling;
   bool auto_map = false, offline = false, json = false, no_balance = false;
-  double fps = 30, input_fps = 120, balance_weight = -1, lift_lookahead = -1;
+  double fps = 30, input_fps = 120, balance_weight = -1, lift_lookahead = -1, base_speed = -1, base_turn_rate = -1;
   int calib_frame = 0;
   RetargetOptions offline_defaults;  // the --offline-* values
 };
@@ -68,6 +68,8 @@ void run(const RetargetCliOptions& o) {
   if (!o.scaling.empty()) map.scaling = parse_scaling(o.scaling);
   if (o.no_balance) map.balance = false;
   if (o.balance_weight >= 0) map.balance_weight = o.balance_weight;
+  if (o.base_speed >= 0) map.base_speed = o.base_speed;
+  if (o.base_turn_rate >= 0) map.base_turn_rate = o.base_turn_rate;
   model = load_urdf_file(spec.urdf, {map.floating_base});
   map.bind(model);
   const TrajectoryFormat format = parse_trajectory_format(o.format);
@@ -142,6 +144,11 @@ void add_retarget_command(CLI::App& app) {
   cmd->add_flag("--no-balance", o->no_balance, "disable the CoM support-polygon correction");
   cmd->add_option("--balance-weight", o->balance_weight, "override the map's CoM correction weight");
   cmd->add_option("--lift-lookahead", o->lift_lookahead, "seconds over which weight shifts off a foot before it lifts (0: off)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--base-speed", o->base_speed,
+                  "override the map: floating-base speed bound per world axis, m/s (0: unbounded; the metrics report base_speed_m_s_max)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--base-turn-rate", o->base_turn_rate, "override the map: floating-base turn-rate bound per world axis, rad/s (0: unbounded)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", o->out, "trajectory file (written whole or not at all)");
   cmd->add_option("--format", o->format, "unitree-csv | csv | json | h5")

@@ -95,6 +95,22 @@ void IkSolver::bounds(const IkTasks& tasks, const IkState& state, double radius)
   const int b = model_.base_dofs();
   lo_.head(b).setConstant(-radius);
   hi_.head(b).setConstant(radius);
+  if (b && !first_) {
+    // the base moves at most base_speed (m/s) and base_turn_rate (rad/s) from the previous
+    // frame, per world axis (the turn linearised as a rotation vector), 0 inside as for joints
+    const Eigen::Vector3d moved = state.base.p - prev_.base.p;
+    const Eigen::Vector3d turned = rotation_vector(state.base.R * prev_.base.R.transpose());
+    auto box = [&](int k, double limit, double done) {
+      if (limit <= 0) return;
+      const double step = limit * settings_.dt;
+      lo_[k] = std::max(lo_[k], std::min(-step - done, 0.0));
+      hi_[k] = std::min(hi_[k], std::max(step - done, 0.0));
+    };
+    for (int k = 0; k < 3; ++k) {
+      box(k, settings_.base_speed, moved[k]);
+      box(3 + k, settings_.base_turn_rate, turned[k]);
+    }
+  }
   const double m = settings_.limit_margin;
   for (int i = 0; i < model_.nq(); ++i) {
     const Joint& j = model_.joints[i];

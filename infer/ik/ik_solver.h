@@ -7,6 +7,7 @@
 //           + mu |dx|^2
 //   s.t.    q_lo <= q + dx <= q_hi                       joint position limits (hard)
 //           |q + dx - q_prev| <= v_max * dt * vel_scale  joint velocity limits (hard)
+//           |base + dx_base - base_prev| <= v_base * dt  floating-base speed (per axis, optional)
 //           n_e . (c + Jcom_xy dx) <= h_e - margin       balance: one row per support-polygon edge
 //
 // lambda is HUMROB's temporal term E_r, mu a Levenberg-Marquardt damping that keeps the step
@@ -22,7 +23,8 @@
 // A contact with `support` < 1 is held in place but gives less support: its sole points shrink
 // towards the fully supporting feet (weight shifted before the foot lifts).
 //
-// The floating base (if the model has one) is part of the unknowns; it is not velocity-bounded.
+// The floating base (if the model has one) is part of the unknowns; base_speed / base_turn_rate
+// bound its motion per frame like the joints' velocity limits (off unless set).
 // State in/out: IkState (base pose + q). solve() does not allocate once constructed.
 #pragma once
 
@@ -51,6 +53,11 @@ struct IkSettings {
   double velocity_scale = 0.95;   // fraction of the URDF velocity limit allowed
   bool enforce_velocity = true;
   double limit_margin = 1e-6;     // keep strictly inside position limits (rad or m)
+  // Floating-base speed bounds per world axis from the previous frame (0: unbounded). Without
+  // them the pelvis jumps when the support changes (a foot lifts or lands and balance moves the
+  // CoM at once): on HDM05 kicks to the G1, up to 14.7 m/s for one frame.
+  double base_speed = 0;          // m/s
+  double base_turn_rate = 0;      // rad/s
   double max_step = 0.2;          // trust region per Gauss-Newton step (rad, m, base rad)
   // balance
   bool balance = false;

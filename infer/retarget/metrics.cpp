@@ -106,6 +106,13 @@ nlohmann::json compute_metrics(const RobotModel& m, const IkTasks& tasks, const 
         jerk.push_back(std::abs(tr.q(i, t) - 3 * tr.q(i, t - 1) + 3 * tr.q(i, t - 2) - tr.q(i, t - 3)) / (dt * dt * dt));
     }
   }
+  // the floating base's speed, frame to frame: what a robot's own controller would have to follow
+  std::vector<double> base_v, base_w;
+  if (m.floating_base)
+    for (int t = 1; t < T; ++t) {
+      base_v.push_back((tr.base[t].p - tr.base[t - 1].p).norm() / dt);
+      base_w.push_back(Eigen::AngleAxisd(tr.base[t].R * tr.base[t - 1].R.transpose()).angle() / dt);
+    }
   nlohmann::json j;
   j["frames"] = T;
   j["fps"] = tr.fps;
@@ -128,6 +135,9 @@ nlohmann::json compute_metrics(const RobotModel& m, const IkTasks& tasks, const 
   j["accel_max"] = acc.empty() ? 0.0 : *std::max_element(acc.begin(), acc.end());
   j["jerk_mean"] = mean(jerk);
   j["jerk_max"] = jerk.empty() ? 0.0 : *std::max_element(jerk.begin(), jerk.end());
+  j["base_speed_m_s_max"] = base_v.empty() ? 0.0 : *std::max_element(base_v.begin(), base_v.end());
+  j["base_speed_m_s_p99"] = percentile(base_v, 0.99);
+  j["base_turn_rate_rad_s_max"] = base_w.empty() ? 0.0 : *std::max_element(base_w.begin(), base_w.end());
   j["support_frames"] = support_frames;
   j["com_inside_support_share"] = support_frames ? double(inside) / support_frames : 1.0;
   j["com_margin_m_min"] = margins.empty() ? 0.0 : *std::min_element(margins.begin(), margins.end());

@@ -203,6 +203,9 @@ RetargetMap parse_map(const json& j, const std::string& source) {
     m.damping = num(k, "damping", m.damping, source, "ik");
     m.iterations = int(num(k, "iterations", m.iterations, source, "ik"));
     if (m.iterations < 1 || m.iterations > 1000) fail(source, "ik.iterations", "expected 1..1000");
+    m.base_speed = num(k, "base_speed", m.base_speed, source, "ik");
+    m.base_turn_rate = num(k, "base_turn_rate", m.base_turn_rate, source, "ik");
+    if (!(m.base_speed >= 0) || !(m.base_turn_rate >= 0)) fail(source, "ik", "base_speed and base_turn_rate must be >= 0 (0: unbounded)");
   }
   return m;
 }
@@ -273,7 +276,8 @@ nlohmann::json RetargetMap::to_json() const {
   j["balance"] = {{"enabled", balance}, {"inscribed_circle", inscribed_circle}, {"margin", balance_margin}, {"weight", balance_weight},
                   {"contact_height", contact_height}, {"contact_speed", contact_speed}, {"touchdown_distance", touchdown_distance},
                   {"lift_debounce_s", lift_debounce_s}};
-  j["ik"] = {{"temporal_weight", temporal_weight}, {"damping", damping}, {"iterations", iterations}};
+  j["ik"] = {{"temporal_weight", temporal_weight}, {"damping", damping}, {"iterations", iterations},
+             {"base_speed", base_speed}, {"base_turn_rate", base_turn_rate}};
   return j;
 }
 

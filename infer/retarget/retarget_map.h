@@ -96,6 +96,8 @@ struct RetargetMap {
   double temporal_weight = 1e-3;
   double damping = 1e-4;
   int iterations = 4;
+  double base_speed = 0;      // m/s of the floating base per world axis, 0: unbounded (IkSettings)
+  double base_turn_rate = 0;  // rad/s, likewise
   int root_link_index = -1;
 
   // Checks names against the robot, fills the *_index fields; throws on unknown links/joints.

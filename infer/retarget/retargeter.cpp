@@ -27,6 +27,8 @@ IkSettings settings_from_map(const RetargetMap& map, double fps) {
   s.temporal_weight = map.temporal_weight;
   s.damping = map.damping;
   s.dt = 1.0 / fps;
+  s.base_speed = map.base_speed;
+  s.base_turn_rate = map.base_turn_rate;
   s.balance = map.balance;
   s.inscribed_circle = map.inscribed_circle;
   s.balance_margin = map.balance_margin;

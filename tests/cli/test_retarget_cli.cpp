@@ -122,6 +122,28 @@ TEST(RetargetCli, OfflineWeightsAreOptions) {
   EXPECT_NE(bad.code, 0);
 }
 
+// A clip whose person jumps 0.3 m forward between two frames (a mocap glitch): unbounded, the
+// robot's pelvis lurches after it; --base-speed / --base-turn-rate bound it, and the metrics
+// report the speed either way.
+TEST(RetargetCli, BaseSpeedBoundsThePelvisAndIsReported) {
+  json j = synthetic_clip(40);
+  for (size_t t = 20; t < j["positions"].size(); ++t)
+    for (auto& p : j["positions"][t]) p[0] = p[0].get<double>() + 0.3;
+  const std::string clip = write_clip("jump.json", j);
+  const CliRun free = run_stickbot("retarget --input " + clip + " --robot g1 --json");
+  const CliRun bounded = run_stickbot("retarget --input " + clip + " --robot g1 --base-speed 0.5 --base-turn-rate 3 --json");
+  ASSERT_EQ(free.code, 0) << free.err;
+  ASSERT_EQ(bounded.code, 0) << bounded.err;
+  const json f = json::parse(free.out), b = json::parse(bounded.out);
+  // the held feet keep the unbounded pelvis from the whole jump, but it still lurches and spins
+  EXPECT_GT(f["base_speed_m_s_max"].get<double>(), 0.5 * std::sqrt(3.0)) << f.dump();
+  EXPECT_GT(f["base_turn_rate_rad_s_max"].get<double>(), 3.0 * std::sqrt(3.0)) << f.dump();
+  EXPECT_LE(b["base_speed_m_s_max"].get<double>(), 0.5 * std::sqrt(3.0) + 1e-6) << b.dump();
+  EXPECT_LE(b["base_turn_rate_rad_s_max"].get<double>(), 3.0 * std::sqrt(3.0) + 1e-6) << b.dump();
+  EXPECT_EQ(b["velocity_violations"], 0);
+  EXPECT_NE(run_stickbot("retarget --input " + clip + " --robot g1 --base-speed -1 --json").code, 0);
+}
+
 TEST(RetargetCli, BadInputExitsTwoAndWritesNothing) {
   const std::string good = write_clip("good.json", synthetic_clip(10));
   const std::string out = scratch_dir() + "/never.csv";

@@ -334,6 +334,47 @@ TEST(IkSolver, VelocityBoundClipsAJump) {
   EXPECT_NEAR(std::abs(st.q[0] - before[0]), 0.95 * 3 * 0.01, 1e-6);
 }
 
+// The floating base's speed bound: a base target jump is followed at base_speed per world axis
+// (and base_turn_rate about each), as joints follow at their velocity limits; unbounded it jumps.
+TEST(IkSolver, BaseSpeedBoundClipsABaseJump) {
+  const RobotModel m = load_urdf_string(stickbot::test::kToyUrdf, "toy.urdf", {true});
+  ASSERT_TRUE(m.floating_base);
+  std::vector<int> links;
+  for (int l = 1; l < int(m.links.size()); ++l) links.push_back(l);
+  Pose far;
+  far.p = Eigen::Vector3d(0.5, -0.3, 0.1);
+  far.R = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  auto jump = [&](double speed, double turn, Pose& moved) {
+    IkSettings s;
+    s.dt = 0.01;
+    s.max_iterations = 20;
+    s.max_step = 1.0;
+    s.base_speed = speed;
+    s.base_turn_rate = turn;
+    IkSolver ik(m, s);
+    IkState st{Pose{}, Eigen::VectorXd::Zero(m.nq())};
+    IkTasks t = tasks_from_fk(m, links, Pose{}, st.q);
+    ik.solve(t, st);  // first frame: no speed reference
+    const Pose before = st.base;
+    t = tasks_from_fk(m, links, far, st.q);
+    ik.solve(t, st);
+    moved.p = st.base.p - before.p;
+    moved.R = st.base.R * before.R.transpose();
+  };
+  Pose bounded, free;
+  jump(1.0, 2.0, bounded);
+  jump(0.0, 0.0, free);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(bounded.p[k]), 1.0 * 0.01 + 1e-9) << k;
+  EXPECT_NEAR(bounded.p.x(), 0.01, 1e-6);   // the bound binds on the axes the target is far along
+  EXPECT_NEAR(bounded.p.y(), -0.01, 1e-6);
+  const Eigen::AngleAxisd turned(bounded.R);
+  const Eigen::Vector3d w = turned.angle() * turned.axis();
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(w[k]), 2.0 * 0.01 + 1e-6) << k;
+  EXPECT_NEAR(std::abs(w.z()), 0.02, 1e-4);  // binding (its sign is the best trade with the capped shift)
+  EXPECT_GT(free.p.x(), 0.4);  // unbounded, the base jumps most of the way in one frame
+  EXPECT_GT(Eigen::AngleAxisd(free.R).angle(), 0.4);
+}
+
 TEST(IkSolver, BalanceKeepsComOverTheFeet) {
   STICKBOT_REQUIRE_SHARED(shared);
   const RobotModel m = load_urdf_file(shared + "/robots/unitree_g1/g1_29dof_rev_1_0.urdf", {true});

@@ -102,6 +102,14 @@ TEST(RetargetMap, UnknownLinkAndBadShapesGiveClearErrors) {
   nlohmann::json s = j;
   s["scaling"] = "stretch";
   EXPECT_THROW(parse_map(s, "x.json"), std::invalid_argument);
+  nlohmann::json v = j;
+  v["ik"]["base_speed"] = -1;
+  EXPECT_THROW(parse_map(v, "x.json"), std::invalid_argument);
+  v["ik"]["base_speed"] = 2.0;  // and it round-trips through to_json
+  v["ik"]["base_turn_rate"] = 4.0;
+  const RetargetMap rt = parse_map(parse_map(v, "x.json").to_json(), "y.json");
+  EXPECT_EQ(rt.base_speed, 2.0);
+  EXPECT_EQ(rt.base_turn_rate, 4.0);
 }
 
 TEST(HumanMotion, NonFiniteFramesAreRejectedByName) {
