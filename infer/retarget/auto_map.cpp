@@ -167,7 +167,7 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
   map.scaling = Scaling::PerLimb;
   map.root_human = "pelvis";
   map.root_link = m.links[lb.pelvis].name;
-  map.root_weight = 1;
+  map.root_weight = 0.3;
   auto add = [&](const std::string& human, int link, double w, const Eigen::Vector3d& off = Eigen::Vector3d::Zero(),
                  const std::string& rigid = "") {
     MapPosition p;
@@ -236,6 +236,9 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
           c.sole.push_back(down + d.link_pose[l.end].R.transpose() * Eigen::Vector3d(part_x[p], y, 0));
         map.contacts.push_back(c);
       }
+      // the toe keypoint on the sole's front (when the input has toes), so the foot points where the human's does
+      add(std::string(side[s]) + "toe", l.end, 0.3, down + d.link_pose[l.end].R.transpose() * Eigen::Vector3d(part_x[1], 0, 0));
+      map.positions.back().optional = true;
     }
     MapDirection lat;
     lat.name = "pelvis_lateral";
@@ -248,6 +251,7 @@ RetargetMap auto_map(const RobotModel& m, const LimbDetection& lb) {
     map.balance = true;
     map.touchdown_distance = 0.3;
     map.lift_debounce_s = 0.1;
+    map.contact_speed = 0.42;
   }
   return map;
 }

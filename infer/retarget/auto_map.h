@@ -13,11 +13,14 @@
 //   * elbow/knee: the limb joint nearest the middle of the limb's joint-to-joint path length.
 //   * torso: the common ancestor of the arms; pelvis: the root link.
 // auto_map(model, limbs): positions for pelvis (root), chest, head, shoulders, elbows, wrists,
-// hips, knees, ankles; torso and forearm directions. The head (optional) rides on the detected
+// hips, knees, ankles, and toes (optional, on the sole's front: without them a foot turns freely
+// about the ankle; over 110 HDM05 clips to the G1 they take the auto-map's error from 1.22x to
+// 1.03x the hand-written map's); torso and forearm directions. The head (optional) rides on the detected
 // head link when that lies above the shoulders, else on the torso link half an arm's length
 // above the shoulders' midpoint, rigid on the chest (a robot without a head joint: the fallback
 // head link can be a waist link below the chest, which cannot follow a human head); foot contacts (sole rectangle sized from
-// the leg length at the lowest descendant frame of the foot) and balance when legs exist.
+// the leg length at the lowest descendant frame of the foot) and balance when legs exist, with
+// the G1 map's root weight (0.3) and contact speed (0.42 m/s): 1.28x -> 1.22x on those clips.
 // Throws std::invalid_argument when no arm pair is found (nothing to retarget).
 #pragma once
 
