@@ -9,21 +9,9 @@
 # skips with a message (exit 0) when the data is absent. Clips run one after another (the machine
 # is shared); CLIPS="HDM_bd_squat1Reps_001_120 ..." picks others.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
-shared="${SHARED:-$root/../shared}"
-hdm="$shared/data/hdm05"
-if [[ ! -d "$hdm/amc" || ! -d "$hdm/asf" ]]; then
-  echo "retarget_goals: skipped: no HDM05 data in $hdm (set SHARED=/path/to/shared)"
-  exit 0
-fi
-bin="${STICKBOT:-}"
-if [[ -z "$bin" ]]; then
-  for b in "$root/build-infer/stickbot" "$root/build/stickbot"; do
-    [[ -x "$b" ]] && { bin="$b"; break; }
-  done
-fi
-[[ -x "$bin" ]] || { echo "retarget_goals: no stickbot binary (build it, or set STICKBOT=path)" >&2; exit 1; }
-command -v jq >/dev/null || { echo "retarget_goals: needs jq" >&2; exit 1; }
+NAME=retarget_goals
+# shellcheck source=scripts/hdm05_retarget_env.sh
+source "$(dirname "$0")/hdm05_retarget_env.sh"
 
 # Arm clips (the issue's set: first clip of each actor) and some whole-body squats / kicks.
 default_clips="
@@ -34,8 +22,6 @@ HDM_dg_rotateArmsBothBackward1Reps_009_120 HDM_mm_rotateArmsBothBackward1Reps_01
 HDM_bd_squat1Reps_001_120 HDM_dg_squat1Reps_025_120 HDM_bk_kickLFront1Reps_007_120 HDM_mm_kickLFront1Reps_019_120"
 clips="${CLIPS:-$default_clips}"
 fps="${FPS:-30}"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
 
 # run CLIP ACTOR TAG EXTRA...: one retarget, metrics to $tmp/TAG.json
 run() {

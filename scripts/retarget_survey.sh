@@ -7,21 +7,12 @@
 #   * every clip: the pelvis's largest frame-to-frame speed (base_speed_m_s_max), violations, and
 #     the --auto-map error over the hand-written map's (AUTO=0 skips it).
 # Extra arguments go to every `stickbot retarget` (e.g. --base-speed 3 --base-turn-rate 6).
-# Needs a built stickbot (STICKBOT=path, else build/) and ../shared (SHARED=path); skips with a
+# Needs a built stickbot (STICKBOT=path, else build-infer/ or build/) and ../shared (SHARED=path); skips with a
 # message (exit 0) when the data is absent. One clip at a time, ~1 min per pass on 2 cores.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
-shared="${SHARED:-$root/../shared}"
-hdm="$shared/data/hdm05"
-if [[ ! -d "$hdm/amc" || ! -d "$hdm/asf" ]]; then
-  echo "retarget_survey: skipped: no HDM05 data in $hdm (set SHARED=/path/to/shared)"
-  exit 0
-fi
-bin="${STICKBOT:-$root/build/stickbot}"
-[[ -x "$bin" ]] || { echo "retarget_survey: no stickbot binary (build it, or set STICKBOT=path)" >&2; exit 1; }
-command -v jq >/dev/null || { echo "retarget_survey: needs jq" >&2; exit 1; }
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
+NAME=retarget_survey
+# shellcheck source=scripts/hdm05_retarget_env.sh
+source "$(dirname "$0")/hdm05_retarget_env.sh"
 
 rows="$tmp/rows.tsv"
 : >"$rows"
