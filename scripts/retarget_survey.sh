@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Issue #6 goals over every HDM05 clip of their kinds, per-frame to the Unitree G1 at 30 fps:
+# Issue #6 goals over every HDM05 clip of their kinds, per-frame to the Unitree G1 at 30 fps
+# (ROBOT=name for another robot with a map):
 #   * arm clips (all grabHighR, throwBasketball, rotateArmsBothBackward): all-keypoint and hand
 #     error, pooled mean over the clips, and how many clips miss 5 cm / 3 cm;
 #   * squat and kick clips (all squat1Reps, kickLFront1Reps): CoM inside the support polygon,
@@ -25,7 +26,7 @@ for f in "$hdm"/amc/*.amc; do
   esac
   actor="$(echo "$clip" | cut -d_ -f2)"
   run() {
-    "$bin" retarget --input "$f" --asf "$hdm/asf/HDM_$actor.asf" --robot g1 --fps 30 --out "$tmp/t.csv" --format csv --json "$@" 2>/dev/null
+    "$bin" retarget --input "$f" --asf "$hdm/asf/HDM_$actor.asf" --robot "${ROBOT:-g1}" --fps 30 --out "$tmp/t.csv" --format csv --json "$@" 2>/dev/null
   }
   hand="$(run "$@")"
   auto_err=nan

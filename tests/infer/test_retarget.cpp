@@ -412,7 +412,7 @@ TEST(HumanMotionIo, JsonRoundTripAndNullIsNaN) {
 }
 
 TEST(RetargetMap, EveryShippedMapBindsToItsAuthoredRobot) {
-  for (const char* name : {"g1_29dof", "h1", "nao", "pepper"}) {
+  for (const char* name : {"g1_29dof", "g1_23dof", "h1", "nao", "pepper"}) {
     SCOPED_TRACE(name);
     const RobotSpec spec = resolve_robot(name);
     ASSERT_FALSE(spec.map.empty());
