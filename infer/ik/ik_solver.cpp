@@ -95,7 +95,7 @@ void IkSolver::bounds(const IkTasks& tasks, const IkState& state, double radius)
   const int b = model_.base_dofs();
   lo_.head(b).setConstant(-radius);
   hi_.head(b).setConstant(radius);
-  if (b && !first_) {
+  if (b && !first_ && (settings_.base_speed > 0 || settings_.base_turn_rate > 0)) {
     // the base moves at most base_speed (m/s) and base_turn_rate (rad/s) from the previous
     // frame, per world axis (the turn linearised as a rotation vector), 0 inside as for joints
     const Eigen::Vector3d moved = state.base.p - prev_.base.p;

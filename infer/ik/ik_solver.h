@@ -24,7 +24,8 @@
 // towards the fully supporting feet (weight shifted before the foot lifts).
 //
 // The floating base (if the model has one) is part of the unknowns; base_speed / base_turn_rate
-// bound its motion per frame like the joints' velocity limits (off unless set).
+// bound its motion per frame like the joints' velocity limits (off unless set; offline_refine
+// does not keep them).
 // State in/out: IkState (base pose + q). solve() does not allocate once constructed.
 #pragma once
 
