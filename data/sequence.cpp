@@ -42,9 +42,9 @@ Unseen unseen_frames(const Camera& c, const std::vector<Eigen::Vector3d>& kp, co
     bool miss = false;
     for (int k = 0; k < K; ++k) {
       const size_t i = size_t(t) * size_t(K) + size_t(k);
-      if (!kp[i].allFinite()) continue;
-      miss |= !px[i].allFinite();
-      u.behind |= to_camera(c, kp[i]).z() <= 0;
+      if (!kp[i].allFinite() || px[i].allFinite()) continue;
+      miss = true;
+      u.behind |= to_camera(c, kp[i]).z() <= 0;  // behind implies unseen: only unseen points can be
     }
     u.frames += miss;
   }

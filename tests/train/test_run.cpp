@@ -412,7 +412,8 @@ TEST(Samples, BoneAugmentationProjectsTheReshapedTargets) {
   const int64_t N = int64_t(c.idx.size());
   nn::Rng rng(5);
   c.augment(rng);
-  const nn::Mat<float>&y = c.y, &y0 = c.y0;
+  const nn::Mat<float>& y = c.y;
+  const nn::Mat<float>& y0 = c.y0;
   double moved = 0;
   EXPECT_LT(worst_reprojection(s, c.idx, c.x, y, c.x0, moved), 0.05) << "pixels";
   EXPECT_GT(moved, 2.0) << "the proportions did change";
