@@ -53,7 +53,7 @@ long features_per_frame(const RunConfig& c, long dim) { return features_per_fram
 
 RunConfig parse_run_config(const json& j, const std::string& origin) {
   only_keys(j, origin, "the config",
-            {"description", "task", "window", "angles", "inputs", "mask", "augment", "network", "loss", "optimizer",
+            {"description", "task", "window", "lag", "test_flip", "angles", "inputs", "mask", "augment", "network", "loss", "optimizer",
              "schedule", "clip_grad_norm", "batch", "epochs", "early_stopping", "normalise_outputs"});
   RunConfig c;
   c.source = j;
@@ -66,6 +66,10 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
   else bad(origin, "task '" + task + "' is not one of rot, rot2d, lift");
   c.window = get<int>(j, "window", 1, origin);
   if (c.window < 1 || c.window > 1000) bad(origin, "window must be 1..1000 frames");
+  c.lag = get<int>(j, "lag", 0, origin);
+  if (c.lag < 0 || c.lag >= c.window) bad(origin, "lag must be 0..window-1 frames");
+  c.test_flip = get<bool>(j, "test_flip", false, origin);
+  if (c.test_flip && c.task != Task::Lift) bad(origin, "test_flip is for lift models (2D -> 3D keypoints)");
   const std::string angles = get<std::string>(j, "angles", "wrapped", origin);
   if (angles != "wrapped" && angles != "sincos") bad(origin, "angles must be 'wrapped' or 'sincos'");
   c.sincos = angles == "sincos";

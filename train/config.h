@@ -8,6 +8,13 @@
 //       lift  window of 2D keypoints from one camera -> 3D keypoints relative to the root joint
 //             in that camera's frame (metres), root excluded (Martinez et al. 2017)
 //   "window": frames per sample (the target is the last frame's); 1 = single frame
+//   "lag": 0 (frames of look-ahead: the target is the frame `lag` before the window's last, so
+//          0 <= lag < window; a window of 2L+1 with lag L is centred. A lagged model answers
+//          `lag` frames late, so only offline use (eval) takes it; the real-time runtime refuses it)
+//   "test_flip": false (lift: predict also from the left-right mirrored 2D input, about the
+//          camera's principal point, mirror that prediction back and average the two; eval, the
+//          validation metric and the runtime all do it, at twice the network work. Pairs with
+//          augment.mirror, though a model trained without it gains too)
 //   "angles": "wrapped" (predict radians, angular MSE on wrapped differences) | "sincos"
 //             (predict sin and cos of each angle, MSE; decoded with atan2)
 //   "inputs": {"velocities": false (append x_t - x_{t-1}), "root_relative_2d": false (2D
@@ -56,8 +63,8 @@ enum class Task { Rot, Rot2d, Lift };
 
 struct RunConfig {
   Task task = Task::Rot;
-  int window = 1;
-  bool sincos = false;
+  int window = 1, lag = 0;
+  bool sincos = false, test_flip = false;
   bool velocities = false, root_relative_2d = false, limb_frames = false;
   std::string scale = "none";
   bool mask_jumps = true, mask_singular = false, mask_missing = true, straight_total = false;

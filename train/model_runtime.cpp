@@ -17,12 +17,20 @@ ModelRuntime ModelRuntime::load(const std::string& path) {
   if (!meta.contains("config") || !meta.contains("keypoint_set"))
     throw std::invalid_argument(path + ": not a model trained by `stickbot train` (no task/config metadata)");
   const RunConfig cfg = parse_run_config(meta.at("config"), path + " (stored config)");
+  if (cfg.lag > 0)
+    throw std::invalid_argument(path + ": the model looks " + std::to_string(cfg.lag) +
+                                " frames ahead (config \"lag\"), so it cannot run frame by frame; use it with "
+                                "`stickbot eval`, or train a causal model (lag 0) for the real-time runtime");
   m.task_ = cfg.task;
   m.window_ = cfg.window;
   m.sincos_ = cfg.sincos;
   m.velocities_ = cfg.velocities;
   m.root_relative_2d_ = cfg.root_relative_2d;
   m.limb_frames_ = cfg.limb_frames;
+  m.test_flip_ = cfg.test_flip;
+  m.mirror_cx_ = meta.value("mirror_cx", 0.f);
+  if (m.test_flip_ && !meta.contains("mirror_cx"))
+    throw std::invalid_argument(path + ": a test_flip model needs its training cameras' \"mirror_cx\" in the metadata");
   m.set_ = data::load_keypoint_set(meta.at("keypoint_set").get<std::string>());
   m.root_ = meta.value("root", m.set_.origin);
   if (m.limb_frames_) m.limb_index_ = LimbFeatureIndex::from(m.set_);
@@ -51,6 +59,23 @@ void ModelRuntime::input(const float* frame, const float* prev, float* out) cons
     out[i] = keep * (out[i] - norm_.in_mean(i)) / norm_.in_std(i);
   }
   (void)K;
+}
+
+void ModelRuntime::mirror_pixels(const float* in, float* out) const {
+  for (int k = 0; k < keypoints(); ++k) {
+    const int m = set_.mirror[size_t(k)];
+    out[2 * k] = 2 * mirror_cx_ - in[2 * m];
+    out[2 * k + 1] = in[2 * m + 1];
+  }
+}
+
+void ModelRuntime::mirror_decoded(const float* in, float* out) const {
+  for (int k = 0; k < keypoints(); ++k) {
+    const int m = set_.mirror[size_t(k)];
+    out[3 * k] = -in[3 * m];
+    out[3 * k + 1] = in[3 * m + 1];
+    out[3 * k + 2] = in[3 * m + 2];
+  }
 }
 
 void ModelRuntime::decode(const float* raw, float* out) const {

@@ -15,6 +15,10 @@
 //   decode(raw, out): de-normalises a network output; rot tasks give 8 twist angles (radians,
 //   limb order of data/keypoint_set.h), lift gives K x 3 root-relative camera-frame metres
 //   with the root joint (0, 0, 0) put back. Neither allocates.
+//   test_flip() (lift, config "test_flip"): the caller also runs the mirrored frame
+//   (mirror_pixels: left <-> right about the training cameras' principal point x) and averages
+//   mirror_decoded() of that output with the plain one. A model with a look-ahead ("lag")
+//   does not load: it answers late.
 #pragma once
 
 #include <memory>
@@ -44,6 +48,9 @@ class ModelRuntime {
 
   void input(const float* frame, const float* prev, float* out) const;
   void decode(const float* raw, float* out) const;
+  bool test_flip() const { return test_flip_; }
+  void mirror_pixels(const float* in, float* out) const;  // K x 2 -> K x 2
+  void mirror_decoded(const float* in, float* out) const;  // K x 3 -> K x 3 (camera frame)
 
   // World keypoints (K x 3, metres, `up` = vertical axis 0/1/2) -> the STONES-normalised frame
   // the rot models take. Frames with a missing pelvis or hip give NaN.
@@ -52,7 +59,8 @@ class ModelRuntime {
  private:
   Task task_ = Task::Rot;
   int window_ = 1, dim_ = 0, root_ = -1, raw_outputs_ = 0;
-  bool sincos_ = false, velocities_ = false, root_relative_2d_ = false, limb_frames_ = false;
+  bool sincos_ = false, velocities_ = false, root_relative_2d_ = false, limb_frames_ = false, test_flip_ = false;
+  float mirror_cx_ = 0;
   LimbFeatureIndex limb_index_;
   data::KeypointSet set_;
   Normaliser norm_;

@@ -6,13 +6,27 @@ nn::Mat<float> predict(nn::Network<float>& net, const SampleSet& s, const Normal
                        const std::vector<int64_t>& idx_in, nn::Index batch) {
   const std::vector<int64_t>& idx = idx_in.empty() ? s.samples : idx_in;
   const int64_t N = int64_t(idx.size());
-  nn::Mat<float> raw(s.out, N), x, y, w;
-  for (int64_t b0 = 0; b0 < N; b0 += batch) {
-    const int64_t n = std::min<int64_t>(batch, N - b0);
-    make_batch(s, norm, idx.data() + b0, n, nullptr, nullptr, x, y, w);
-    raw.middleCols(b0, n) = net.forward(x, nn::Mode::Infer, s.window);
+  nn::Mat<float> x, y, w;
+  auto forward = [&](const Augment* aug, nn::Rng* rng) {
+    nn::Mat<float> out(s.out, N);
+    for (int64_t b0 = 0; b0 < N; b0 += batch) {
+      const int64_t n = std::min<int64_t>(batch, N - b0);
+      make_batch(s, norm, idx.data() + b0, n, aug, rng, x, y, w);
+      out.middleCols(b0, n) = net.forward(x, nn::Mode::Infer, s.window);
+    }
+    norm.invert_outputs(out);
+    return out;
+  };
+  nn::Mat<float> raw = forward(nullptr, nullptr);
+  if (s.test_flip && s.task == Task::Lift) {  // the mirrored input's prediction, mirrored back
+    Augment flip;
+    flip.mirror = true;
+    flip.mirror_p = 2;  // every sample (the rng then only draws a scale factor of 1)
+    nn::Rng rng(1);
+    nn::Mat<float> m = forward(&flip, &rng);
+    for (int64_t i = 0; i < N; ++i) mirror_targets(s, m.col(i).data(), nullptr);
+    raw = 0.5f * (raw + m);
   }
-  norm.invert_outputs(raw);
   if (s.task == Task::Lift) return raw;
   return decode_angles(s, raw);
 }

@@ -1,7 +1,7 @@
 // train/predict.h — a trained network's predictions over a sample set, in the targets' units.
 //
 // predict(): Eval-mode forward over the samples idx (all samples when empty), in batches of
-// `batch`; outputs de-normalised. For rot tasks the result is 8 x N angles (radians, decoded
+// `batch`; outputs de-normalised; averaged with the mirrored input's when s.test_flip. For rot tasks the result is 8 x N angles (radians, decoded
 // from sin/cos when the model predicts those); for lift it is (K-1)*3 x N root-relative metres.
 // validation_metric(): rot -> mean RMSE (deg) over non-constant limbs on unmasked labels;
 // lift -> MPJPE (mm).

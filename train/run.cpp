@@ -31,6 +31,14 @@ namespace {
 
 json vec_json(const std::vector<std::string>& v) { return json(v); }
 
+// The training cameras' mean principal point x (pixels): the axis the runtime mirrors 2D
+// input about for test_flip (0 for 3D tasks).
+double mean_cx(const SampleSet& s) {
+  double sum = 0;
+  for (double c : s.stream_cx) sum += c;
+  return s.stream_cx.empty() ? 0.0 : sum / double(s.stream_cx.size());
+}
+
 std::string fmt_seconds(double s) {
   char b[32];
   if (s < 60) std::snprintf(b, sizeof b, "%.0fs", s);
@@ -149,7 +157,7 @@ TrainResult train_run(const TrainOptions& o) {
   }
   const nn::ArrayMap arrays = stats_arrays(norm, ols, train_mean);
 
-  json meta = {{"task", task_name(cfg.task)}, {"window", cfg.window}, {"angles", cfg.sincos ? "sincos" : "wrapped"},
+  json meta = {{"task", task_name(cfg.task)}, {"window", cfg.window}, {"lag", cfg.lag}, {"mirror_cx", mean_cx(tr)}, {"angles", cfg.sincos ? "sincos" : "wrapped"},
                {"keypoint_set", tr.set.name}, {"keypoint_names", vec_json(tr.keypoint_names)},
                {"limb_names", vec_json(tr.limb_names)}, {"root", tr.root}, {"config", to_json(cfg)},
                {"config_source", o.config}, {"data", vec_json(o.data)}, {"train_subjects", vec_json(o.train_subjects)},

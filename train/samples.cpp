@@ -88,6 +88,8 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
   SampleSet s;
   s.task = cfg.task;
   s.window = cfg.window;
+  s.lag = cfg.lag;
+  s.test_flip = cfg.test_flip;
   s.sincos = cfg.sincos;
   s.velocities = cfg.velocities;
   s.limb_frames = cfg.limb_frames;
@@ -248,8 +250,8 @@ SampleSet load_samples(const std::vector<std::string>& datasets, const std::vect
   for (int64_t f = 0; f < F; ++f) {
     const int64_t start = s.stream_start[size_t(s.frame_stream[size_t(f)])];
     bool ok = true;
-    for (int j = 0; j < s.window && ok; ++j) ok = finite[size_t(std::max(start, f - j))] != 0;
-    if (ok && s.velocities) ok = finite[size_t(std::max(start, f - s.window))] != 0;
+    for (int j = 0; j < s.window && ok; ++j) ok = finite[size_t(s.window_frame(f, j))] != 0;
+    if (ok && s.velocities) ok = finite[size_t(std::max(start, s.window_frame(f, 0) - 1))] != 0;
     if (ok && angles) ok = s.W.col(f).sum() > 0;  // at least one usable label
     if (ok) s.samples.push_back(f);
     else ++s.dropped_nonfinite;
@@ -403,21 +405,24 @@ void turn_targets(const SampleSet& s, const double* turn, float* y) {
   }
 }
 
-// Left <-> right on one sample's targets and weights (y, w: s.out values).
+}  // namespace
+
 void mirror_targets(const SampleSet& s, float* y, float* w) {
   if (s.task != Task::Lift) {
     const int per = s.sincos ? 2 : 1;
     for (int l = 0; l < kLimbs; l += 2)
       for (int c = 0; c < per; ++c) {
         std::swap(y[per * l + c], y[per * (l + 1) + c]);
-        std::swap(w[per * l + c], w[per * (l + 1) + c]);
+        if (w) std::swap(w[per * l + c], w[per * (l + 1) + c]);
       }
     for (int l = 0; l < kLimbs; ++l) y[per * l] = -y[per * l];  // a mirrored twist turns the other way (sin too)
     return;
   }
   const int K = int(s.keypoint_names.size());
-  std::vector<float> src(y, y + s.out);
-  std::vector<int> row_of(static_cast<size_t>(K), -1);
+  thread_local std::vector<float> src;
+  thread_local std::vector<int> row_of;
+  src.assign(y, y + s.out);
+  row_of.assign(static_cast<size_t>(K), -1);
   int r = 0;
   for (int k = 0; k < K; ++k)
     if (k != s.root) row_of[size_t(k)] = r++;
@@ -427,8 +432,6 @@ void mirror_targets(const SampleSet& s, float* y, float* w) {
     for (int d = 0; d < 3; ++d) y[3 * row_of[size_t(k)] + d] = src[size_t(3 * row_of[size_t(m)] + d)] * (d == 0 ? -1.f : 1.f);
   }
 }
-
-}  // namespace
 
 // GCC 12's loop vectoriser crashes (internal compiler error) on this function with AVX-512
 // enabled; it gathers a few columns, so scalar loops cost nothing measurable.
@@ -446,7 +449,7 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
     const int64_t start = s.stream_start[size_t(s.frame_stream[size_t(g)])];
     SampleAug a;
     if (aug && rng) {
-      a.mirror = aug->mirror && rng->uniform() < 0.5;
+      a.mirror = aug->mirror && rng->uniform() < aug->mirror_p;
       a.scale = rng->uniform(aug->scale_min, aug->scale_max);
       if (aug->yaw_rad > 0) {
         const double yaw = rng->uniform(-aug->yaw_rad, aug->yaw_rad);
@@ -467,8 +470,10 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
       }
     }
     for (int j = 0; j < Wn; ++j) {
-      const int64_t f = std::max(start, g - (Wn - 1) + j);
-      frame_features(s, f, std::max(start, f - 1), a, aug, rng, x.col(i * Wn + j).data());
+      const int64_t f = s.window_frame(g, j);
+      // a frame repeated past the stream's end stands still, as a repeated first frame does
+      const int64_t prev = (j > 0 && f == s.window_frame(g, j - 1)) ? f : std::max(start, f - 1);
+      frame_features(s, f, prev, a, aug, rng, x.col(i * Wn + j).data());
     }
     y.col(i) = s.Y.col(g);
     w.col(i) = s.W.col(g);

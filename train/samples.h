@@ -2,9 +2,9 @@
 //
 // A *stream* is the frames one model input sees in order: a sequence's 3D keypoints (rot), or
 // one camera's 2D view of a sequence (rot2d, lift: one stream per camera). A *sample* is a
-// frame of a stream; its input is the window of `window` frames ending there (frames before
-// the stream's start repeat the first frame, as nn::WindowedModel does at run time), its target
-// that frame's labels.
+// frame of a stream; its input is the window of `window` frames ending `lag` frames after it
+// (frames before the stream's start repeat the first frame, as nn::WindowedModel does at run
+// time, and frames after its end the last), its target that frame's labels.
 //
 //   positions  P: dim x F, every stream's frames side by side (F = total frames); dim = K*3
 //              (rot: STONES-normalised keypoints, metres) or K*2 (pixels)
@@ -17,6 +17,7 @@
 // training set's statistics.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,8 +41,8 @@ struct SeqInfo {
 
 struct SampleSet {
   Task task = Task::Rot;
-  int window = 1, dim = 0, out = 0;
-  bool sincos = false, velocities = false, limb_frames = false;
+  int window = 1, lag = 0, dim = 0, out = 0;
+  bool sincos = false, velocities = false, limb_frames = false, test_flip = false;
   LimbFeatureIndex limb_index;   // when limb_frames or the twist augmentation
   std::vector<TwistChain> twist_chains;  // when the twist augmentation
   nn::Mat<float> P, Y, W;
@@ -70,6 +71,14 @@ struct SampleSet {
   int root = -1;                 // keypoint excluded from lift targets (-1: none)
 
   int64_t frames() const { return P.cols(); }
+  // Global frame of window position j (0 = oldest) for the sample at global frame g, clamped
+  // to g's stream.
+  int64_t window_frame(int64_t g, int j) const {
+    const int si = frame_stream[size_t(g)];
+    const int64_t start = stream_start[size_t(si)];
+    const int64_t end = size_t(si) + 1 < stream_start.size() ? stream_start[size_t(si) + 1] - 1 : frames() - 1;
+    return std::min(end, std::max(start, g - (window - 1) + lag + j));
+  }
   int features_per_frame() const { return int(train::features_per_frame(dim, velocities, limb_frames)); }
 };
 
@@ -101,6 +110,7 @@ struct Normaliser {
 
 struct Augment {
   bool mirror = false;
+  double mirror_p = 0.5;  // chance of mirroring a sample when `mirror` (1: every sample, as flip-averaged prediction uses)
   double scale_min = 1, scale_max = 1, noise = 0, yaw_rad = 0, twist_rad = 0, twist_p = 0.5, view_rad = 0,
          bone_scale = 0;
   bool any() const {
@@ -125,6 +135,10 @@ void make_batch(const SampleSet& s, const Normaliser& norm, const int64_t* idx, 
 // pred: raw network outputs (out x n) of the batch; y, w as make_batch gave them.
 void supervise_straight_totals(const SampleSet& s, const nn::Mat<float>& pred, const nn::Mat<float>& totals,
                                nn::Mat<float>& y, nn::Mat<float>& w);
+
+// Left <-> right on one sample's targets in place (y: s.out values, raw or normalised with
+// mirror-symmetric statistics; w: the same count, or null). Mirroring twice gives the input back.
+void mirror_targets(const SampleSet& s, float* y, float* w);
 
 // Decodes network outputs (after invert_outputs) into angles (8 x n) for rot tasks.
 nn::Mat<float> decode_angles(const SampleSet& s, const nn::Mat<float>& out);

@@ -6,7 +6,9 @@
 //   carry mode: nn::StreamingModel, recurrent state carried from frame to frame (for models
 //     trained on long sequences; with a window-trained model the state would drift from what
 //     it saw in training).
-// A window of 1 is the plain forward in both modes. No allocation after construction.
+// A window of 1 is the plain forward in both modes. `streams` independent inputs run side by
+// side, one GEMM per layer for all of them (a lifting model's test-time mirror is stream 1).
+// No allocation after construction.
 // half_weights: the network reads binary16 copies of its weight matrices (nn/half.h) — one
 // frame is memory-bound, and a paced stream finds its weights evicted from cache between
 // frames; outputs move by the weights' rounding (relative 2^-11 per weight).
@@ -26,10 +28,11 @@ struct FrameNetworkOptions {
 
 class FrameNetwork {
  public:
-  FrameNetwork(nn::Network<float>& net, int window, FrameNetworkOptions options);
-  // features: in_features values; returns the output for this frame (out_features values,
-  // valid until the next step).
+  FrameNetwork(nn::Network<float>& net, int window, FrameNetworkOptions options, int streams = 1);
+  // features: in_features values per stream, stream after stream; returns stream 0's output
+  // for this frame (out_features values, valid until the next step); output(s) gives stream s's.
   const float* step(const float* features);
+  const float* output(int stream) const;
   void reset();
   // The network's weights back into cache (nn::Network::prefetch_weights), for a paced loop's
   // idle time before a frame.
@@ -40,7 +43,8 @@ class FrameNetwork {
   const nn::Network<float>& net_;
   std::unique_ptr<nn::WindowedModel<float>> window_;
   std::unique_ptr<nn::StreamingModel<float>> stream_;
-  nn::Mat<float> x_;
+  nn::Mat<float> x_;  // in_features x streams
+  const nn::Mat<float>* y_ = nullptr;
 };
 
 }  // namespace stickbot::infer

@@ -5,8 +5,9 @@
 // The model's keypoint set must be the stream's (same names in the same order): the
 // constructor throws std::invalid_argument naming both otherwise, or when the model is not a
 // lift model. run() takes all K points (the caller holds missing ones at their last value) and
-// gives K world points; it returns false when the network produced a non-finite value. No
-// allocation after construction.
+// gives K world points; it returns false when the network produced a non-finite value. A
+// test_flip model runs the frame and its mirror as two streams of one forward and averages
+// them (train/model_runtime.h). No allocation after construction.
 #pragma once
 
 #include <string>
@@ -33,6 +34,7 @@ class LiftStage {
   std::unique_ptr<FrameNetwork> net_;
   Eigen::Matrix3d to_world_;
   std::vector<float> frame_, prev_, features_, decoded_;
+  std::vector<float> mframe_, mprev_, mdecoded_, unmirrored_;  // test_flip: the mirrored stream
   bool have_prev_ = false;
 };
 

@@ -141,14 +141,16 @@ std::string stick24_jsonl(int frames) {
 
 std::string write_model(const TempDir& dir, const std::string& name, const std::string& task, const std::string& set_name,
                         int window, const std::string& architecture, int inputs, int outputs, uint64_t seed,
-                        double output_std) {
+                        double output_std, const nlohmann::json& config) {
   nlohmann::json arch = nlohmann::json::parse(architecture);
   nn::Network<float> net(arch, seed);
   const data::KeypointSet set = data::load_keypoint_set(set_name);
   nlohmann::json cfg = {{"task", task}, {"window", window}, {"network", arch}};
   if (task == "lift") cfg["normalise_outputs"] = true;
+  cfg.update(config);
   nlohmann::json meta = {{"task", task}, {"window", window}, {"keypoint_set", set.name}, {"config", cfg},
                          {"root", set.origin}};
+  if (cfg.value("test_flip", false)) meta["mirror_cx"] = 640.0;
   nn::ArrayMap a;
   a["input_mean"] = nn::Mat<double>::Zero(inputs, 1);
   a["input_std"] = nn::Mat<double>::Constant(inputs, 1, task == "rot" ? 0.3 : 300.0);

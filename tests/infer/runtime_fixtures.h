@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -29,9 +30,10 @@ void set_frame(const std::vector<Eigen::Vector3d>& pose, double t, infer::InputF
 std::string stick24_jsonl(int frames);
 
 // Model files like stickbot train's, random weights; `net` is an nn/builder.h architecture for
-// `inputs` features and `outputs` raw outputs. Returns the path.
+// `inputs` features and `outputs` raw outputs; `config` keys are added to the stored config
+// (lift: {"test_flip": true} also stores the mirror axis, 640 px). Returns the path.
 std::string write_model(const TempDir& dir, const std::string& name, const std::string& task, const std::string& keypoint_set,
                         int window, const std::string& architecture_json, int inputs, int outputs, uint64_t seed = 1,
-                        double output_std = 1.0);
+                        double output_std = 1.0, const nlohmann::json& config = nlohmann::json::object());
 
 }  // namespace stickbot::test

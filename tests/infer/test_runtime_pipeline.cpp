@@ -343,3 +343,45 @@ TEST(LiftStage, HalfWeightsMoveThePaperSizedNetworksPointsByAboutAMillimetre) {
   RecordProperty("mean_point_difference_m", std::to_string(mean));
   RecordProperty("max_point_difference_m", std::to_string(worst));
 }
+
+// A test_flip lifting model runs each frame and its mirror image as two streams of one forward:
+// a mirrored 2D stream (about the stored principal point) then gives exactly the mirrored
+// world points (camera x is the upright world's -y). A model without test_flip does not.
+TEST(LiftStage, TestFlipAnswersAMirroredStreamWithTheMirroredPose) {
+  stickbot::test::TempDir dir;
+  const std::string arch = R"({"type": "sequential", "layers": [{"type": "linear", "in": 48, "out": 32}, {"type": "relu"},
+    {"type": "gru", "hidden": 16, "return": "last"}, {"type": "linear", "out": 69}]})";
+  const stickbot::data::KeypointSet set = stickbot::data::load_keypoint_set("stick24");
+  double asymmetry[2] = {0, 0}, spread = 0;
+  for (int flip = 0; flip < 2; ++flip) {
+    const std::string path = stickbot::test::write_model(dir, "lift" + std::to_string(flip) + ".h5", "lift", "stick24", 3,
+                                                         arch, 48, 69, 3, 0.3, {{"test_flip", flip == 1}});
+    LiftStage plain(path, set, upright_camera(), {false, false}), mirror(path, set, upright_camera(), {false, false});
+    ASSERT_EQ(plain.model().test_flip(), flip == 1);
+    std::vector<double> pixels(48), mirrored(48), a(72), b(72);
+    for (int t = 0; t < 12; ++t) {
+      for (int i = 0; i < 48; ++i) pixels[size_t(i)] = 640 + 200 * std::sin(0.37 * i + 0.1 * t);
+      for (int k = 0; k < 24; ++k) {
+        const int m = set.mirror[size_t(k)];
+        mirrored[size_t(2 * k)] = 2 * 640.0 - pixels[size_t(2 * m)];
+        mirrored[size_t(2 * k + 1)] = pixels[size_t(2 * m + 1)];
+      }
+      {
+        stickbot::test::AllocCounter counter;
+        ASSERT_TRUE(plain.run(pixels.data(), a.data()));
+        ASSERT_TRUE(mirror.run(mirrored.data(), b.data()));
+        if (stickbot::test::AllocCounter::available()) EXPECT_EQ(counter.count(), 0u) << "frame " << t;
+      }
+      for (int k = 0; k < 24; ++k) {
+        const int m = set.mirror[size_t(k)];
+        const Eigen::Vector3d want(a[size_t(3 * m)], -a[size_t(3 * m + 1)], a[size_t(3 * m + 2)]);
+        const Eigen::Vector3d got(b[size_t(3 * k)], b[size_t(3 * k + 1)], b[size_t(3 * k + 2)]);
+        asymmetry[flip] = std::max(asymmetry[flip], (want - got).cwiseAbs().maxCoeff());
+        spread = std::max(spread, std::abs(a[size_t(3 * k + 1)]));
+      }
+    }
+  }
+  EXPECT_GT(spread, 0.05) << "metres: the points must spread sideways, or the mirror check means little";
+  EXPECT_LT(asymmetry[1], 1e-5) << "metres";
+  EXPECT_GT(asymmetry[0], 1e-3) << "without test_flip one pass is not mirror symmetric";
+}

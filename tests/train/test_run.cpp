@@ -186,6 +186,10 @@ TEST(TrainRun, ClearErrors) {
             std::string::npos);
   EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"augment\": {\"view_deg\": 30}").find("needs camera views"),
             std::string::npos);
+  EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"lag\": 2").find("lag must be 0..window-1"), std::string::npos);
+  EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"lag\": -1").find("lag must be 0..window-1"), std::string::npos);
+  EXPECT_NE(config_error("\"window\": 2", "\"window\": 2, \"test_flip\": true").find("test_flip is for lift"),
+            std::string::npos);
   const std::string h36m = error_of([&] { train::LimbFeatureIndex::from(data::load_keypoint_set("h36m17")); });
   EXPECT_NE(h36m.find("keypoint set 'h36m17' does not have"), std::string::npos) << h36m;
 }
@@ -471,4 +475,115 @@ TEST(ModelRuntime, FrameByFrameEqualsBatchedPrediction) {
     rt.decode(raw.data(), angles);
     for (int l = 0; l < 8; ++l) EXPECT_NEAR(angles[l], batched(l, nn::Index(i)), 1e-5) << "sample " << i << " limb " << l;
   }
+}
+
+// A look-ahead model's window ends `lag` frames after its target frame, clamped to the stream
+// (the last frame repeats at the end, as the first does at the start), and the real-time
+// runtime refuses such a model with a message that says why.
+TEST(Samples, LagShiftsTheWindowPastTheTargetWithinItsStream) {
+  test::TempDir d;
+  auto load = [&](int lag) {
+    const std::string c = R"({"task": "lift", "window": 5, "lag": )" + std::to_string(lag) + R"(, "normalise_outputs": false,
+      "network": {"type": "sequential", "layers": [{"type": "linear", "out": "auto"}]}})";
+    return train::load_samples({test::generated_dataset()}, {"s1"},
+                               train::load_run_config(test::write_config(d, "lag" + std::to_string(lag) + ".json", c)));
+  };
+  const train::SampleSet s0 = load(0), s2 = load(2);
+  ASSERT_EQ(s0.frames(), s2.frames());
+  train::Normaliser n;
+  n.in_mean = nn::Vec<float>::Zero(s2.features_per_frame());
+  n.in_std = nn::Vec<float>::Ones(s2.features_per_frame());
+  const int64_t start = s2.stream_start[1], end = s2.stream_start[2] - 1;  // the second stream
+  const std::vector<int64_t> idx = {start, start + 1, start + 10, end - 1, end};
+  nn::Mat<float> x, y, w, x0, y0, w0;
+  make_batch(s2, n, idx.data(), int64_t(idx.size()), nullptr, nullptr, x, y, w);
+  make_batch(s0, n, idx.data(), int64_t(idx.size()), nullptr, nullptr, x0, y0, w0);
+  EXPECT_EQ((y - y0).cwiseAbs().maxCoeff(), 0.f) << "the targets stay the sample's own frame";
+  for (size_t i = 0; i < idx.size(); ++i)
+    for (int j = 0; j < 5; ++j) {
+      const int64_t want = std::min(end, std::max(start, idx[i] - 4 + 2 + j));
+      EXPECT_EQ(x.col(nn::Index(i) * 5 + j), s2.P.col(want)) << "sample " << i << " slot " << j;
+    }
+  EXPECT_EQ(x.col(4 * 5 + 4), x.col(4 * 5 + 2)) << "past the stream's end the last frame repeats";
+  // a lagged model trains and evaluates, but does not run frame by frame
+  train::TrainOptions o = options(d, test::write_config(d, "lagrun.json", R"({"task": "lift", "window": 3, "lag": 1,
+    "network": {"type": "sequential", "layers": [{"type": "linear", "out": 32}, {"type": "relu"},
+      {"type": "gru", "hidden": 16, "return": "last"}, {"type": "linear", "out": "auto"}]},
+    "optimizer": {"kind": "adam", "lr": 0.002}, "batch": 64, "epochs": 1})"));
+  const train::TrainResult r = train::train_run(o);
+  train::EvalOptions e;
+  e.model = r.model_path;
+  e.subjects = {"s3"};
+  e.out = d.file("rep");
+  e.quiet = true;
+  EXPECT_GT(train::evaluate(e)["mpjpe_mm"].get<double>(), 0);
+  const std::string err = error_of([&] { train::ModelRuntime::load(r.model_path); });
+  EXPECT_NE(err.find("looks 1 frames ahead"), std::string::npos) << err;
+}
+
+namespace {
+
+// The set's 2D inputs seen in a mirror: left and right keypoints swap and u -> 2 cx - u about
+// each stream's principal point (raw pixels; the test configs keep them absolute).
+train::SampleSet mirrored_inputs(const train::SampleSet& s) {
+  train::SampleSet m = s;
+  const int K = int(s.keypoint_names.size());
+  for (int64_t f = 0; f < s.frames(); ++f) {
+    const double cx = s.stream_cx[size_t(s.frame_stream[size_t(f)])];
+    for (int k = 0; k < K; ++k) {
+      const int src = s.set.mirror[size_t(k)];
+      m.P(2 * k, f) = float(2 * cx - s.P(2 * src, f));
+      m.P(2 * k + 1, f) = s.P(2 * src + 1, f);
+    }
+  }
+  return m;
+}
+
+// Lift predictions (root excluded, camera frame) mirrored: left <-> right, x -> -x.
+nn::Mat<float> mirrored_outputs(const train::SampleSet& s, nn::Mat<float> p) {
+  for (nn::Index i = 0; i < p.cols(); ++i) train::mirror_targets(s, p.col(i).data(), nullptr);
+  return p;
+}
+
+}  // namespace
+
+// test_flip averages a prediction with its mirror image's, so the model answers a mirrored
+// input with the mirrored pose, exactly; without it the same network does not.
+TEST(Predict, TestFlipMakesLiftingMirrorSymmetric) {
+  test::TempDir d;
+  const std::string cfg = R"({"task": "lift", "window": 3, "test_flip": true,
+    "network": {"type": "sequential", "layers": [{"type": "linear", "out": 32}, {"type": "relu"},
+      {"type": "gru", "hidden": 16, "return": "last"}, {"type": "linear", "out": "auto"}]},
+    "augment": {"mirror": true}, "optimizer": {"kind": "adam", "lr": 0.002}, "batch": 64, "epochs": 1})";
+  train::TrainOptions o = options(d, test::write_config(d, "flip.json", cfg));
+  const train::TrainResult r = train::train_run(o);
+  nn::LoadedModelInfo info;
+  auto net = nn::load_model<float>(r.model_path, &info);
+  const train::Normaliser n = train::Normaliser::from_model(info, r.model_path);
+  train::SampleSet s = train::load_samples(o.data, {"s3"}, train::load_run_config(o.config));
+  ASSERT_TRUE(s.test_flip);
+  const std::vector<int64_t> idx(s.samples.begin(), s.samples.begin() + 200);
+  train::SampleSet m = mirrored_inputs(s);
+  const nn::Mat<float> p = train::predict(*net, s, n, idx), pm = train::predict(*net, m, n, idx);
+  const float scale = p.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 0.05f) << "metres: the outputs must be a pose's, or the check means little";
+  EXPECT_LT((mirrored_outputs(s, p) - pm).cwiseAbs().maxCoeff(), 1e-4f * scale);
+  s.test_flip = m.test_flip = false;
+  const nn::Mat<float> q = train::predict(*net, s, n, idx), qm = train::predict(*net, m, n, idx);
+  EXPECT_GT((mirrored_outputs(s, q) - qm).cwiseAbs().maxCoeff(), 1e-3f) << "one pass alone is not symmetric";
+  EXPECT_LT((0.5f * (q + mirrored_outputs(s, qm)) - p).cwiseAbs().maxCoeff(), 1e-4f * scale) << "the average of the two";
+}
+
+// Every recipe in configs/ parses and builds its network (a typo in a shipped config would
+// otherwise surface only in a user's training run).
+TEST(Configs, EveryShippedRecipeParses) {
+  const fs::path dir = fs::path(data::models_dir()).parent_path() / "configs";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    ++n;
+    EXPECT_NO_THROW(train::load_run_config(e.path().string())) << e.path();
+  }
+  EXPECT_GE(n, 6) << dir;
+  EXPECT_TRUE(train::load_run_config("lift_gru").test_flip);
 }
