@@ -271,6 +271,7 @@ void run(const BenchInferOptions& o) {
   lift.config = o.lift;
   lift.input_std = 300;  // pixels
   lift.output_std = 0.02;
+  lift.mirror_cx = 500;  // pixel()'s principal point
   {
     const std::vector<Eigen::Vector3d> pose = stick24_pose(0);
     for (size_t k = 1; k < pose.size(); ++k) {  // root (SpineBase) left out, as the model outputs

@@ -86,11 +86,15 @@ void eigen_assign(MRef<T>& C, const P& product, T beta) {
 
 }  // namespace
 
-// One column (streaming inference, batch 1): a matrix-vector product. Eigen's GEMV neither
-// packs nor allocates, where a BLAS GEMM call would pack A on every call.
+// One or two columns (streaming inference: batch 1, or a frame and its mirror): one
+// matrix-vector product per column. Eigen's GEMV neither packs nor allocates, where a BLAS GEMM
+// call packs A on every call; a recurrent step's A (e.g. 768 x 256) costs more to pack than to
+// read twice (measured: the 2-stream lift_gru frame took 3x a 1-stream one with BLAS).
+constexpr Index kGemvMaxColumns = 2;
+
 template <class T, class P>
-void gemv_assign(MRef<T>& C, const P& product, T beta) {
-  auto c = C.col(0);
+void gemv_assign(MRef<T>& C, Index j, const P& product, T beta) {
+  auto c = C.col(j);
   if (beta == T(0)) c.noalias() = product;
   else {
     if (beta != T(1)) c *= beta;
@@ -102,7 +106,10 @@ template <class T>
 void gemm_nn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.rows() && C.cols() == B.cols() && A.cols() == B.rows());
   if (C.size() == 0) return;
-  if (C.cols() == 1) return gemv_assign(C, alpha * A * B.col(0), beta);
+  if (C.cols() <= kGemvMaxColumns) {
+    for (Index j = 0; j < C.cols(); ++j) gemv_assign(C, j, alpha * A * B.col(j), beta);
+    return;
+  }
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
     blas(CblasNoTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.cols()), alpha, A.data(),
@@ -117,7 +124,10 @@ template <class T>
 void gemm_tn(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.cols() && C.cols() == B.cols() && A.rows() == B.rows());
   if (C.size() == 0) return;
-  if (C.cols() == 1) return gemv_assign(C, alpha * A.transpose() * B.col(0), beta);
+  if (C.cols() <= kGemvMaxColumns) {
+    for (Index j = 0; j < C.cols(); ++j) gemv_assign(C, j, alpha * A.transpose() * B.col(j), beta);
+    return;
+  }
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.rows() > 0) {
     blas(CblasTrans, CblasNoTrans, int(C.rows()), int(C.cols()), int(A.rows()), alpha, A.data(),
@@ -132,7 +142,10 @@ template <class T>
 void gemm_nt(MRef<T> C, const CRef<T>& A, const CRef<T>& B, T beta, T alpha) {
   eigen_assert(C.rows() == A.rows() && C.cols() == B.rows() && A.cols() == B.cols());
   if (C.size() == 0) return;
-  if (C.cols() == 1) return gemv_assign(C, alpha * A * B.row(0).transpose(), beta);
+  if (C.cols() <= kGemvMaxColumns) {
+    for (Index j = 0; j < C.cols(); ++j) gemv_assign(C, j, alpha * A * B.row(j).transpose(), beta);
+    return;
+  }
 #ifdef STICKBOT_HAVE_BLAS
   if (g_backend == GemmBackend::Blas && A.cols() > 0) {
     blas(CblasNoTrans, CblasTrans, int(C.rows()), int(C.cols()), int(A.cols()), alpha, A.data(),

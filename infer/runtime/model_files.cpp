@@ -20,6 +20,8 @@ long write_untrained_model(const std::string& path, const UntrainedModelSpec& s)
   nn::Network<float> net(train::resolve_network(cfg, in, out), s.seed);
   const nlohmann::json meta = {{"task", train::task_name(cfg.task)},
                                {"window", cfg.window},
+                               {"lag", cfg.lag},
+                               {"mirror_cx", s.mirror_cx},
                                {"angles", cfg.sincos ? "sincos" : "wrapped"},
                                {"keypoint_set", set.name},
                                {"keypoint_names", set.names()},

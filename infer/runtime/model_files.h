@@ -24,6 +24,7 @@ struct UntrainedModelSpec {
   double input_std = 1.0;
   std::vector<double> output_mean;      // lift only
   double output_std = 1.0;              // lift only
+  double mirror_cx = 0;                 // lift: the principal point x a test_flip model mirrors about (pixels)
 };
 
 // Writes the file; returns its number of network parameters.
