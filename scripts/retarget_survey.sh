@@ -15,6 +15,13 @@ NAME=retarget_survey
 # shellcheck source=scripts/hdm05_retarget_env.sh
 source "$(dirname "$0")/hdm05_retarget_env.sh"
 
+# run AMC ACTOR EXTRA...: one per-frame retarget of the clip, its metrics JSON on stdout
+run() {
+  local amc="$1" actor="$2"
+  shift 2
+  "$bin" retarget --input "$amc" --asf "$hdm/asf/HDM_$actor.asf" --robot "${ROBOT:-g1}" --fps 30 --out "$tmp/t.csv" --format csv --json "$@" 2>/dev/null
+}
+
 rows="$tmp/rows.tsv"
 : >"$rows"
 for f in "$hdm"/amc/*.amc; do
@@ -25,12 +32,9 @@ for f in "$hdm"/amc/*.amc; do
     *) continue ;;
   esac
   actor="$(echo "$clip" | cut -d_ -f2)"
-  run() {
-    "$bin" retarget --input "$f" --asf "$hdm/asf/HDM_$actor.asf" --robot "${ROBOT:-g1}" --fps 30 --out "$tmp/t.csv" --format csv --json "$@" 2>/dev/null
-  }
-  hand="$(run "$@")"
+  hand="$(run "$f" "$actor" "$@")"
   auto_err=nan
-  if [[ "${AUTO:-1}" != 0 ]]; then auto_err="$(run --auto-map "$@" | jq .keypoint_err_m_mean)"; fi
+  if [[ "${AUTO:-1}" != 0 ]]; then auto_err="$(run "$f" "$actor" --auto-map "$@" | jq .keypoint_err_m_mean)"; fi
   jq -r --arg kind "$kind" --arg clip "$clip" --arg auto "$auto_err" \
     '[$kind, $clip, .keypoint_err_m_mean, .hand_err_m_mean, .com_inside_support_share, .support_frames,
       .limit_violations + .velocity_violations, .base_speed_m_s_max, $auto] | @tsv' <<<"$hand" >>"$rows"
