@@ -9,6 +9,15 @@
 
 namespace stickbot::train {
 
+nlohmann::json model_metadata(const RunConfig& cfg, const std::string& keypoint_set,
+                              const std::vector<std::string>& keypoint_names, int root, double mirror_cx,
+                              long features_per_frame, long outputs) {
+  return {{"task", task_name(cfg.task)}, {"window", cfg.window}, {"lag", cfg.lag}, {"mirror_cx", mirror_cx},
+          {"angles", cfg.sincos ? "sincos" : "wrapped"}, {"keypoint_set", keypoint_set},
+          {"keypoint_names", keypoint_names}, {"root", root}, {"config", to_json(cfg)},
+          {"features_per_frame", features_per_frame}, {"outputs", outputs}};
+}
+
 ModelRuntime ModelRuntime::load(const std::string& path) {
   ModelRuntime m;
   nn::LoadedModelInfo info;

@@ -33,6 +33,13 @@
 
 namespace stickbot::train {
 
+// The metadata load() and `stickbot eval` read, written by `stickbot train` and by the bench's
+// untrained models alike (docs/formats-model.md); writers add their own keys (history, split).
+// mirror_cx: the training cameras' mean principal point x in pixels (test_flip models need it).
+nlohmann::json model_metadata(const RunConfig& cfg, const std::string& keypoint_set,
+                              const std::vector<std::string>& keypoint_names, int root, double mirror_cx,
+                              long features_per_frame, long outputs);
+
 class ModelRuntime {
  public:
   static ModelRuntime load(const std::string& path);

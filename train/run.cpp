@@ -19,6 +19,7 @@
 #include "nn/model_io.h"
 #include "nn/trainer.h"
 #include "train/evaluate.h"
+#include "train/model_runtime.h"
 #include "train/predict.h"
 
 namespace stickbot::train {
@@ -157,13 +158,12 @@ TrainResult train_run(const TrainOptions& o) {
   }
   const nn::ArrayMap arrays = stats_arrays(norm, ols, train_mean);
 
-  json meta = {{"task", task_name(cfg.task)}, {"window", cfg.window}, {"lag", cfg.lag}, {"mirror_cx", mean_cx(tr)}, {"angles", cfg.sincos ? "sincos" : "wrapped"},
-               {"keypoint_set", tr.set.name}, {"keypoint_names", vec_json(tr.keypoint_names)},
-               {"limb_names", vec_json(tr.limb_names)}, {"root", tr.root}, {"config", to_json(cfg)},
-               {"config_source", o.config}, {"data", vec_json(o.data)}, {"train_subjects", vec_json(o.train_subjects)},
-               {"val_subjects", vec_json(o.val_subjects)}, {"seed", o.seed}, {"metric", metric},
-               {"train_samples", tr.samples.size()}, {"val_samples", va.samples.size()},
-               {"features_per_frame", tr.features_per_frame()}, {"outputs", tr.out}};
+  json meta = model_metadata(cfg, tr.set.name, tr.keypoint_names, tr.root, mean_cx(tr), long(tr.features_per_frame()),
+                             long(tr.out));
+  meta.update({{"limb_names", vec_json(tr.limb_names)}, {"config_source", o.config}, {"data", vec_json(o.data)},
+               {"train_subjects", vec_json(o.train_subjects)}, {"val_subjects", vec_json(o.val_subjects)},
+               {"seed", o.seed}, {"metric", metric}, {"train_samples", tr.samples.size()},
+               {"val_samples", va.samples.size()}});
 
   nn::TrainConfig tc;
   tc.optim = cfg.optim;

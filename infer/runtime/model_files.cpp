@@ -6,6 +6,7 @@
 #include "nn/model_io.h"
 #include "nn/network.h"
 #include "train/config.h"
+#include "train/model_runtime.h"
 
 namespace stickbot::infer {
 
@@ -18,20 +19,8 @@ long write_untrained_model(const std::string& path, const UntrainedModelSpec& s)
   const long in = train::features_per_frame(cfg, dim);
   const long out = lift ? (set.origin >= 0 ? K - 1 : K) * 3 : (cfg.sincos ? 16 : 8);
   nn::Network<float> net(train::resolve_network(cfg, in, out), s.seed);
-  const nlohmann::json meta = {{"task", train::task_name(cfg.task)},
-                               {"window", cfg.window},
-                               {"lag", cfg.lag},
-                               {"mirror_cx", s.mirror_cx},
-                               {"angles", cfg.sincos ? "sincos" : "wrapped"},
-                               {"keypoint_set", set.name},
-                               {"keypoint_names", set.names()},
-                               {"root", set.origin},
-                               {"config", train::to_json(cfg)},
-                               {"config_source", s.config},
-                               {"untrained", true},
-                               {"seed", s.seed},
-                               {"features_per_frame", in},
-                               {"outputs", out}};
+  nlohmann::json meta = train::model_metadata(cfg, set.name, set.names(), set.origin, s.mirror_cx, in, out);
+  meta.update({{"config_source", s.config}, {"untrained", true}, {"seed", s.seed}});
   nn::ArrayMap a;
   a["input_mean"] = nn::Mat<double>::Zero(in, 1);
   a["input_std"] = nn::Mat<double>::Constant(in, 1, s.input_std);

@@ -370,7 +370,9 @@ TEST(LiftStage, TestFlipAnswersAMirroredStreamWithTheMirroredPose) {
         stickbot::test::AllocCounter counter;
         ASSERT_TRUE(plain.run(pixels.data(), a.data()));
         ASSERT_TRUE(mirror.run(mirrored.data(), b.data()));
-        if (stickbot::test::AllocCounter::available()) EXPECT_EQ(counter.count(), 0u) << "frame " << t;
+        if (stickbot::test::AllocCounter::available()) {
+          EXPECT_EQ(counter.count(), 0u) << "frame " << t;
+        }
       }
       for (int k = 0; k < 24; ++k) {
         const int m = set.mirror[size_t(k)];
