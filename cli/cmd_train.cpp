@@ -81,6 +81,7 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--data", e->o.data, "dataset .h5 (repeatable; default: the training data recorded in the model)");
   cmd->add_option("--subjects", e->subjects, "comma-separated subjects to evaluate")->required();
   cmd->add_option("--out", e->o.out, "report folder (metrics.json, report.html)");
+  cmd->add_option("--predictions", e->o.predictions, "also write every sample's prediction and truth to this .npz");
   cmd->add_option("--threads", e->threads, "threads");
   cmd->add_flag("-q,--quiet", e->o.quiet, "no progress on stderr");
   cmd->add_flag("--json", e->json, "the metrics as one JSON object on stdout");

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "data/atomic_file.h"
+#include "data/npz.h"
 #include "nn/loss.h"
 #include "nn/model_io.h"
 #include "train/metrics.h"
@@ -58,13 +59,61 @@ json lift_metrics(const SampleSet& s, const nn::Mat<float>& pred, const nn::Mat<
   std::vector<double> pj;
   const double p1 = mpjpe_mm(pred, truth, &pj);
   const double p2 = pa_mpjpe_mm(with_root(s, pred), with_root(s, truth));
+  const double pn = n_mpjpe_mm(pred, truth);
   json per_joint = json::object();
   nn::Index row = 0;
   for (size_t k = 0; k < s.keypoint_names.size(); ++k) {
     if (int(k) == s.root) continue;
     per_joint[s.keypoint_names[k]] = num(pj[size_t(row++)]);
   }
-  return {{"mpjpe_mm", num(p1)}, {"pa_mpjpe_mm", num(p2)}, {"per_joint", per_joint}, {"frames", truth.cols()}};
+  return {{"mpjpe_mm", num(p1)}, {"pa_mpjpe_mm", num(p2)}, {"n_mpjpe_mm", num(pn)}, {"per_joint", per_joint}, {"frames", truth.cols()}};
+}
+
+// The .npz of --predictions (layout in evaluate.h).
+void write_predictions(const std::string& path, const SampleSet& s, const nn::Mat<float>& pred, const nn::Mat<float>& truth,
+                       const nn::Mat<float>& w) {
+  const bool lift = s.task == Task::Lift;
+  const nn::Mat<float> p = lift ? with_root(s, pred) : pred, t = lift ? with_root(s, truth) : truth;
+  const size_t N = size_t(t.cols()), R = size_t(t.rows());
+  const std::vector<size_t> shape = lift ? std::vector<size_t>{N, R / 3, 3} : std::vector<size_t>{N, R};
+  data::NpzWriter z;
+  z.add("pred", std::vector<float>(p.data(), p.data() + p.size()), shape);
+  z.add("truth", std::vector<float>(t.data(), t.data() + t.size()), shape);
+  if (!lift) {
+    const nn::Mat<float> ones = nn::Mat<float>::Ones(t.rows(), t.cols());
+    const nn::Mat<float>& wk = w.size() ? w : ones;
+    z.add("weights", std::vector<float>(wk.data(), wk.data() + wk.size()), shape);
+  }
+  std::vector<std::string> cameras;
+  std::map<std::string, int32_t> camera_index;
+  std::vector<int32_t> seq(N), frame(N), camera(N, -1);
+  for (size_t i = 0; i < N; ++i) {
+    const size_t g = size_t(s.samples[i]);
+    seq[i] = s.frame_seq[g];
+    frame[i] = s.frame_index[g];
+    const size_t stream = size_t(s.frame_stream[g]);
+    if (s.task == Task::Rot) continue;  // 3D input: no camera
+    const std::string& name = stream < s.stream_camera.size() ? s.stream_camera[stream] : std::string();
+    auto it = camera_index.emplace(name, int32_t(cameras.size())).first;
+    if (it->second == int32_t(cameras.size())) cameras.push_back(name);
+    camera[i] = it->second;
+  }
+  z.add("sequence", seq, {N});
+  z.add("frame", frame, {N});
+  z.add("camera", camera, {N});
+  std::vector<std::string> names, subjects, actions;
+  for (const SeqInfo& q : s.seqs) {
+    names.push_back(q.name);
+    subjects.push_back(q.subject);
+    actions.push_back(q.action);
+  }
+  z.add("sequence_names", names);
+  z.add("sequence_subjects", subjects);
+  z.add("sequence_actions", actions);
+  z.add("camera_names", cameras);
+  if (lift) z.add("keypoint_names", s.keypoint_names);
+  else z.add("limb_names", s.limb_names);
+  z.write(path);
 }
 
 }  // namespace
@@ -98,6 +147,7 @@ json evaluate(const EvalOptions& o) {
   const nn::Vec<float> tmean = info.arrays.at("train_target_mean").col(0).cast<float>();
   const nn::Mat<float> mean_pred = decode(s, tmean.replicate(1, truth.cols()));
 
+  if (!o.predictions.empty()) write_predictions(o.predictions, s, pred, truth, w);
   json m;
   const bool angles = s.task != Task::Lift;
   m["task"] = task_name(s.task);
@@ -179,7 +229,7 @@ json evaluate(const EvalOptions& o) {
           abs_errors.push_back(std::abs(angle_diff_deg(pred(l, i), truth(l, i))));
   } else {
     const json j = lift_metrics(s, pred, truth);
-    for (const char* k : {"mpjpe_mm", "pa_mpjpe_mm", "per_joint"}) m[k] = j[k];
+    for (const char* k : {"mpjpe_mm", "pa_mpjpe_mm", "n_mpjpe_mm", "per_joint"}) m[k] = j[k];
     const json jo = lift_metrics(s, ols_pred, truth), jm = lift_metrics(s, mean_pred, truth);
     m["baselines"] = {{"ols", jo}, {"mean", jm}};
     m["mpjpe_ratio_vs_ols"] = num(jo["mpjpe_mm"].get<double>() / j["mpjpe_mm"].get<double>());

@@ -11,8 +11,14 @@
 //     rot:  rmse_deg_mean, r2_mean, mplae_deg, mse_deg2_mean, mse_ratio_vs_ols (OLS MSE / model
 //           MSE), per_limb (name -> {rmse_deg, r2, mse, ...}), strata (elbow flexion bin ->
 //           arm limb -> rmse_deg), arm_total_twist_rmse_deg {left, right}, constant_limbs
-//     lift: mpjpe_mm, pa_mpjpe_mm (Protocol #1 / #2, mean over frames), mpjpe_mm_by_action_mean,
-//           mpjpe_ratio_vs_ols, per_joint (name -> mm)
+//     lift: mpjpe_mm, pa_mpjpe_mm (Protocol #1 / #2, mean over frames), n_mpjpe_mm (scale
+//           aligned), mpjpe_mm_by_action_mean, mpjpe_ratio_vs_ols, per_joint (name -> mm)
+//   predictions (optional, .npz, atomic): every sample's prediction and truth for users' own
+//   analysis: pred, truth (N x K x 3 root-relative camera-frame metres, root row 0, for lift;
+//   N x 8 radians in limb order for rot, with weights N x 8: 0 = masked label), sequence and
+//   frame (N, int32: index into sequence_names / frame within that sequence), camera (N, int32
+//   index into camera_names; -1 for rot), sequence_names, sequence_subjects, sequence_actions,
+//   camera_names, and keypoint_names (lift) or limb_names (rot).
 //   Means skip constant targets (reported in constant_limbs).
 #pragma once
 
@@ -27,6 +33,7 @@ struct EvalOptions {
   std::vector<std::string> data;
   std::vector<std::string> subjects;
   std::string out;  // empty: no files
+  std::string predictions;  // .npz of every sample's prediction and truth (empty: none)
   bool quiet = false;
 };
 

@@ -130,6 +130,13 @@ double pa_mpjpe_mm(const nn::Mat<float>& pred, const nn::Mat<float>& truth, std:
   return joint_error(pred, truth, per_joint, [](const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& t) { return procrustes_align(p, t); });
 }
 
+double n_mpjpe_mm(const nn::Mat<float>& pred, const nn::Mat<float>& truth, std::vector<double>* per_joint) {
+  return joint_error(pred, truth, per_joint, [](const Eigen::Matrix3Xd& p, const Eigen::Matrix3Xd& t) -> Eigen::Matrix3Xd {
+    const double pp = p.squaredNorm();
+    return pp > 0 ? Eigen::Matrix3Xd(((p.array() * t.array()).sum() / pp) * p) : p;
+  });
+}
+
 Eigen::Matrix3Xd procrustes_align(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
   const Eigen::Vector3d ma = a.rowwise().mean(), mb = b.rowwise().mean();
   const Eigen::Matrix3Xd A = a.colwise() - ma, B = b.colwise() - mb;

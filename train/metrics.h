@@ -46,6 +46,10 @@ double angle_diff_deg(double pred, double truth);
 // (J) filled when given.
 double mpjpe_mm(const nn::Mat<float>& pred, const nn::Mat<float>& truth, std::vector<double>* per_joint = nullptr);
 double pa_mpjpe_mm(const nn::Mat<float>& pred, const nn::Mat<float>& truth, std::vector<double>* per_joint = nullptr);
+// N-MPJPE (VideoPose3D): each predicted frame scaled by the s minimising ||s p - t|| over its
+// joints (s = <p, t> / <p, p>), then MPJPE. Root-relative poses: it shows the part of the error
+// that is body size and distance from the camera, which a single 2D view cannot tell apart.
+double n_mpjpe_mm(const nn::Mat<float>& pred, const nn::Mat<float>& truth, std::vector<double>* per_joint = nullptr);
 // The similarity transform (s, R, t) minimising ||s R a + t - b|| over the joints (columns of
 // 3 x J matrices), applied to a. Umeyama's method with reflection guarded.
 Eigen::Matrix3Xd procrustes_align(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b);

@@ -149,6 +149,7 @@ std::string render_report_html(const ReportInputs& in) {
   } else {
     row("MPJPE, Protocol #1 (mm)", "mpjpe_mm", 1);
     row("PA-MPJPE, Protocol #2 (mm)", "pa_mpjpe_mm", 1);
+    row("N-MPJPE, scale aligned (mm)", "n_mpjpe_mm", 1);
   }
   o << "</table><p>" << (angles ? "MSE ratio OLS / model: <b>" + jfmt(m.value("mse_ratio_vs_ols", json())) + "</b>"
                                 : "MPJPE ratio OLS / model: <b>" + jfmt(m.value("mpjpe_ratio_vs_ols", json())) + "</b>")

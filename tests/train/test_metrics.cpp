@@ -72,6 +72,24 @@ TEST(PositionMetrics, MpjpeAndProcrustes) {
     }
   EXPECT_LT(train::pa_mpjpe_mm(a, b), 1e-3);
   EXPECT_GT(train::mpjpe_mm(a, b), 100);
+  // N-MPJPE undoes scale only: a pose at 1.3x its size scores 0, a turned one does not.
+  nn::Mat<float> big(15, 1), turned(15, 1);
+  for (int j = 0; j < 5; ++j)
+    for (int d = 0; d < 3; ++d) {
+      big(3 * j + d, 0) = float(1.3 * pose(d, j));
+      turned(3 * j + d, 0) = float((R * pose)(d, j));
+    }
+  EXPECT_GT(train::mpjpe_mm(big, b), 30);
+  EXPECT_LT(train::n_mpjpe_mm(big, b), 1e-3);
+  EXPECT_GT(train::n_mpjpe_mm(turned, b), 30);
+  // By hand: truth (1, 0, 0) and (0, 1, 0), prediction (2, 0, 0) and (0, 0, 0): s = 2 / 4, the
+  // scaled prediction (1, 0, 0), (0, 0, 0): errors 0 and 1 m, mean 500 mm.
+  nn::Mat<float> hp(6, 1), ht(6, 1);
+  hp << 2, 0, 0, 0, 0, 0;
+  ht << 1, 0, 0, 0, 1, 0;
+  per.clear();
+  EXPECT_NEAR(train::n_mpjpe_mm(hp, ht, &per), 500.0, 1e-6);
+  EXPECT_NEAR(per[1], 1000.0, 1e-6);
   // No reflections: a mirrored pose cannot align perfectly.
   Eigen::Matrix3Xd mirrored = pose;
   mirrored.row(0) *= -1;

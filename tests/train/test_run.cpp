@@ -2,6 +2,7 @@
 // atomic checkpoints, a non-finite loss, LOSO, the lift task, and the errors users see.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -53,6 +54,25 @@ int lines(const std::string& path) {
   int n = 0;
   for (std::string l; std::getline(f, l);) ++n;
   return n;
+}
+
+// One member of an .npz written by data::NpzWriter (stored, not deflated): its npy header's
+// shape text, e.g. "(12, 24, 3)", and its raw data.
+std::pair<std::string, std::string> npz_member(const std::string& zip, const std::string& name) {
+  auto u16 = [&](size_t at) { return size_t(uint8_t(zip[at])) | size_t(uint8_t(zip[at + 1])) << 8; };
+  auto u32 = [&](size_t at) { return u16(at) | u16(at + 2) << 16; };
+  for (size_t at = 0; zip.compare(at, 4, "PK\x03\x04") == 0;) {
+    const size_t size = u32(at + 18), name_len = u16(at + 26), extra = u16(at + 28);
+    const size_t body = at + 30 + name_len + extra;
+    if (zip.compare(at + 30, name_len, name + ".npy") == 0) {
+      const size_t header_len = u16(body + 8);
+      const std::string header = zip.substr(body + 10, header_len);
+      const size_t open = header.find("'shape': ") + 9;
+      return {header.substr(open, header.find(')', open) + 1 - open), zip.substr(body + 10 + header_len, size - 10 - header_len)};
+    }
+    at = body + size;
+  }
+  return {"", ""};
 }
 
 bool no_temp_files(const std::string& dir) {
@@ -291,6 +311,56 @@ TEST(TrainRun, LiftTaskAndLoso) {
   }
   EXPECT_TRUE(r["mean"].contains("mpjpe_mm"));
   EXPECT_TRUE(r["std"].contains("mpjpe_mm"));
+}
+
+// eval --predictions: the file holds each sample's prediction and truth, from which the
+// reported MPJPE follows, with the root row at zero and every sample named by clip and camera.
+TEST(Eval, PredictionsFileHoldsWhatTheMetricsCameFrom) {
+  test::TempDir d;
+  const std::string cfg = test::write_config(d, "lift.json", R"({"task": "lift", "window": 1,
+    "network": {"martinez": {"width": 32, "blocks": 1, "dropout": 0.1}},
+    "optimizer": {"kind": "adam", "lr": 0.002}, "batch": 64, "epochs": 2})");
+  const train::TrainResult r = train::train_run(options(d, cfg));
+  train::EvalOptions e;
+  e.model = r.model_path;
+  e.subjects = {"s3"};
+  e.quiet = true;
+  e.predictions = d.file("pred.npz");
+  const json m = train::evaluate(e);
+  std::ifstream f(e.predictions, std::ios::binary);
+  const std::string zip((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const long N = m["frames"].get<long>();
+  const auto [pshape, pred] = npz_member(zip, "pred");
+  const auto [tshape, truth] = npz_member(zip, "truth");
+  EXPECT_EQ(pshape, "(" + std::to_string(N) + ", 24, 3)");
+  EXPECT_EQ(tshape, pshape);
+  ASSERT_EQ(pred.size(), size_t(N) * 24 * 3 * sizeof(float));
+  ASSERT_EQ(truth.size(), pred.size());
+  std::vector<float> p(size_t(N) * 72), t(size_t(N) * 72);
+  std::memcpy(p.data(), pred.data(), pred.size());
+  std::memcpy(t.data(), truth.data(), truth.size());
+  const int root = data::load_keypoint_set("stick24").origin;
+  ASSERT_GE(root, 0);
+  double sum = 0, root_abs = 0;
+  for (long i = 0; i < N; ++i)
+    for (int k = 0; k < 24; ++k) {
+      const float* a = &p[size_t(72 * i + 3 * k)];
+      const float* b = &t[size_t(72 * i + 3 * k)];
+      if (k == root) {
+        root_abs += std::abs(a[0]) + std::abs(a[1]) + std::abs(a[2]) + std::abs(b[0]) + std::abs(b[1]) + std::abs(b[2]);
+        continue;
+      }
+      sum += std::sqrt(double(a[0] - b[0]) * (a[0] - b[0]) + double(a[1] - b[1]) * (a[1] - b[1]) + double(a[2] - b[2]) * (a[2] - b[2]));
+    }
+  EXPECT_EQ(root_abs, 0.0);
+  EXPECT_NEAR(1000.0 * sum / double(N * 23), m["mpjpe_mm"].get<double>(), 1e-3);
+  EXPECT_EQ(npz_member(zip, "sequence").first, "(" + std::to_string(N) + ",)");
+  EXPECT_EQ(npz_member(zip, "camera").first, "(" + std::to_string(N) + ",)");
+  const std::string subjects = npz_member(zip, "sequence_subjects").second;  // '<U2' (UTF-32)
+  ASSERT_FALSE(subjects.empty());
+  for (size_t i = 0; i < subjects.size(); i += 8) EXPECT_EQ(subjects[i], 's') << "subject " << i / 8;
+  const auto [cshape, cams] = npz_member(zip, "camera_names");
+  EXPECT_NE(cshape, "(0,)");
 }
 
 // Augmentation in metric units, then z-scoring: noise on a feature that never varies (the
