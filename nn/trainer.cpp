@@ -14,6 +14,7 @@ template <class T>
 Trainer<T>::Trainer(Network<T>& net, std::unique_ptr<Loss<T>> loss, const TrainConfig& cfg)
     : net_(net), loss_(std::move(loss)), cfg_(cfg), opt_(cfg.optim, net.param_list(), net.flat_size()) {
   cfg_.schedule.lr = cfg.optim.lr;
+  if (cfg.ema_decay > 0) avg_ = std::make_unique<WeightAverage<T>>(net, cfg.ema_decay);
 }
 
 template <class T>
@@ -42,6 +43,7 @@ T Trainer<T>::learn(const Mat<T>& y, const Mat<T>* w) {
   opt_.step(net_.params(), net_.grads(), cfg_.schedule.at(opt_.steps()));
   if (cfg_.max_norm > 0) apply_max_norm(net_.param_list(), cfg_.max_norm, cfg_.max_norm_per_row);
   net_.touch_params();
+  if (avg_) avg_->update(net_);
   return l;
 }
 
@@ -109,8 +111,10 @@ std::vector<EpochReport> fit(Trainer<T>& tr, const Mat<T>& x, const Mat<T>& y, c
     r.epoch = epoch;
     r.step = tr.steps_done();
     r.train_loss = batches ? sum / double(batches) : std::numeric_limits<double>::quiet_NaN();
+    if (tr.average() && xv && yv) tr.average()->swap(tr.net());
     r.val_loss = (xv && yv) ? tr.evaluate(*xv, *yv, std::max<Index>(cfg.batch, 256), steps)
                             : std::numeric_limits<double>::quiet_NaN();
+    if (tr.average() && xv && yv) tr.average()->swap(tr.net());
     r.samples_per_s = dt > 0 ? double(seen) / dt : 0;
     r.seconds = std::chrono::duration<double>(clock::now() - t_start).count();
     r.best = stopper.update((xv && yv) ? r.val_loss : r.train_loss);

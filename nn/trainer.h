@@ -4,6 +4,7 @@
 //   Trainer::step(x, y)  one minibatch (x: in x B*steps, y: out x B); returns the loss.
 //                        = forward(x) then learn(y): a caller whose targets depend on the
 //                        prediction (train/samples.h supervise_straight_totals) calls the two.
+//                        With ema_decay, each step also updates the weight average.
 //   Trainer::evaluate    loss over a whole set in Eval mode, in batches.
 //   fit(...)             epochs over shuffled minibatches (seeded), validation after each
 //                        epoch, early stopping, a callback per epoch; for data that fits in
@@ -22,6 +23,7 @@
 #include "nn/network.h"
 #include "nn/optim.h"
 #include "nn/schedule.h"
+#include "nn/weight_average.h"
 
 namespace stickbot::nn {
 
@@ -36,6 +38,7 @@ struct TrainConfig {
   double clip_grad_norm = 0;   // 0 = off
   double max_norm = 0;         // 0 = off; per weight matrix (Martinez: 1)
   bool max_norm_per_row = false;
+  double ema_decay = 0;        // 0 = off; else the weight average's decay (nn/weight_average.h)
 };
 
 template <class T>
@@ -58,6 +61,9 @@ class Trainer {
   long long steps_done() const { return opt_.steps(); }
   double current_lr() const { return cfg_.schedule.at(opt_.steps()); }
   double last_grad_norm() const { return last_grad_norm_; }
+  // The moving average of the weights (TrainConfig::ema_decay > 0), updated after every step;
+  // null when off. fit() validates with the averaged weights swapped in.
+  WeightAverage<T>* average() { return avg_.get(); }
 
  private:
   Network<T>& net_;
@@ -65,6 +71,7 @@ class Trainer {
   TrainConfig cfg_;
   Optimizer<T> opt_;
   double last_grad_norm_ = 0;
+  std::unique_ptr<WeightAverage<T>> avg_;
   Mat<T> xb_, yb_;
   const Mat<T>* pred_ = nullptr;  // forward's output, until learn uses it
 };

@@ -54,7 +54,7 @@ long features_per_frame(const RunConfig& c, long dim) { return features_per_fram
 RunConfig parse_run_config(const json& j, const std::string& origin) {
   only_keys(j, origin, "the config",
             {"description", "task", "window", "lag", "test_flip", "angles", "inputs", "mask", "augment", "network", "loss", "optimizer",
-             "schedule", "clip_grad_norm", "batch", "epochs", "early_stopping", "normalise_outputs"});
+             "schedule", "clip_grad_norm", "ema", "batch", "epochs", "early_stopping", "normalise_outputs"});
   RunConfig c;
   c.source = j;
   c.description = get<std::string>(j, "description", "", origin);
@@ -133,6 +133,8 @@ RunConfig parse_run_config(const json& j, const std::string& origin) {
     bad(origin, e.what());
   }
   c.clip_grad_norm = get<double>(j, "clip_grad_norm", 0.0, origin);
+  c.ema = get<double>(j, "ema", 0.0, origin);
+  if (!(c.ema >= 0 && c.ema < 1)) bad(origin, "ema must be in [0, 1) (the weight average's decay; 0 = off)");
   c.batch = get<int>(j, "batch", 256, origin);
   c.epochs = get<int>(j, "epochs", 200, origin);
   if (c.batch < 2) bad(origin, "batch must be >= 2");

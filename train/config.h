@@ -45,6 +45,8 @@
 //   "loss": "mse" | "l1" | "angular_mse" | "mpjpe" (default: angular_mse for wrapped angles,
 //           mse otherwise)
 //   "optimizer": nn/optim.h JSON; "schedule": nn/schedule.h JSON; "clip_grad_norm": 0
+//   "ema": 0 (off) or a decay in (0, 1): a moving average of the weights (nn/weight_average.h)
+//          is what gets validated and saved as model.h5; last.h5 keeps the live weights too
 //   "batch": 256, "epochs": 200, "early_stopping": {"patience": 10, "min_delta": 0}
 //   "normalise_outputs": true for lift (z-score targets from training statistics)
 //   "description": free text
@@ -75,6 +77,7 @@ struct RunConfig {
   nn::OptimConfig optim;
   nlohmann::json schedule = nlohmann::json::object();
   double clip_grad_norm = 0;
+  double ema = 0;  // weight average decay (nn/weight_average.h); 0 = off
   int batch = 256, epochs = 200, patience = 10;
   double min_delta = 0;
   bool normalise_outputs = false;

@@ -169,6 +169,7 @@ TrainResult train_run(const TrainOptions& o) {
   tc.optim = cfg.optim;
   tc.schedule = nn::schedule_from_json(cfg.schedule, cfg.optim.lr);
   tc.clip_grad_norm = cfg.clip_grad_norm;
+  tc.ema_decay = cfg.ema;
   nn::Trainer<float> trainer(net, nn::make_loss<float>(cfg.loss), tc);
   nn::EarlyStopping stopper(cfg.patience, cfg.min_delta, nn::EarlyStopping::Goal::Min);
 
@@ -186,6 +187,12 @@ TrainResult train_run(const TrainOptions& o) {
       *vec = it->second.col(0).cast<float>();
     }
     const json& st = info.metadata.at("resume");
+    if (nn::WeightAverage<float>* avg = trainer.average()) {
+      auto it = info.arrays.find("ema_params");
+      if (it == info.arrays.end() || !st.contains("ema_updates"))
+        throw std::invalid_argument(last_path + ": the config averages weights (\"ema\") but the checkpoint has no average");
+      avg->restore(it->second.col(0).cast<float>(), st.at("ema_updates").get<int64_t>());
+    }
     trainer.optimizer().set_steps(st.at("step").get<long long>());
     net.set_random_step(uint64_t(st.at("step").get<long long>()));
     first_epoch = st.at("epoch").get<int>() + 1;
@@ -248,7 +255,9 @@ TrainResult train_run(const TrainOptions& o) {
     }
     const double epoch_s = std::chrono::duration<double>(clock_type::now() - e0).count();
     train_seconds += epoch_s;
-    // Validation.
+    // Validation, and the best checkpoint, with the averaged weights when the config has "ema".
+    nn::WeightAverage<float>* avg = trainer.average();
+    if (avg) avg->swap(net);
     const nn::Mat<float> pred = predict(net, va, norm, va.samples);
     const double val_metric = validation_metric(va, pred, va.samples);
     double val_loss = 0;
@@ -281,6 +290,7 @@ TrainResult train_run(const TrainOptions& o) {
       m["val_metric"] = val_metric;
       nn::save_model(model_path, net, m, arrays);
     }
+    if (avg) avg->swap(net);  // the live weights again, to go on training from
     {
       json m = meta;
       m["epoch"] = epoch;
@@ -288,6 +298,10 @@ TrainResult train_run(const TrainOptions& o) {
                      {"best_epoch", best_epoch}, {"bad_epochs", stopper.epochs_without_improvement()}};
       nn::ArrayMap a = arrays;
       for (auto& [name, vec] : trainer.optimizer().state()) a["optim_" + name] = vec->cast<double>();
+      if (avg) {
+        a["ema_params"] = avg->values().cast<double>();
+        m["resume"]["ema_updates"] = avg->updates();
+      }
       nn::save_model(last_path, net, m, a);
     }
     write_log(log_path, rows, metric);

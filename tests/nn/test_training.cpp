@@ -18,6 +18,7 @@
 #include "nn/regularize.h"
 #include "nn/schedule.h"
 #include "nn/trainer.h"
+#include "nn/weight_average.h"
 #include "tests/common/alloc_counter.h"
 #include "tests/nn/gradcheck.h"
 
@@ -260,6 +261,53 @@ TEST(NoAllocation, ForwardBackwardStepAfterFirstBatch) {
     EXPECT_EQ(n, 0u) << "heap allocations in 3 fused (Infer) passes, gemm " << nn::gemm_backend_name();
     nn::set_gemm_backend(saved);
   }
+}
+
+// The weight average by hand: d_t = min(decay, (1 + t) / (10 + t)), avg = d avg + (1 - d) w;
+// swap exchanges it with the live weights; a Trainer with ema_decay updates it every step
+// without allocating.
+TEST(WeightAverage, FollowsTheFormulaAndSwaps) {
+  nn::Network<double> net(seq1({{"type", "linear"}, {"in", 2}, {"out", 1}}), 3);
+  const Index n = net.flat_size();
+  std::vector<double> w0(net.params(), net.params() + n), want = w0;
+  nn::WeightAverage<double> avg(net, 0.5);
+  for (int t = 1; t <= 4; ++t) {
+    for (Index i = 0; i < n; ++i) net.params()[i] = w0[size_t(i)] + t;  // the "optimizer" moves the weights
+    avg.update(net);
+    const double d = std::min(0.5, (1.0 + t) / (10.0 + t));  // 0.18, 0.25, 0.31, 0.36: the warm-up still rules
+    for (Index i = 0; i < n; ++i) want[size_t(i)] = d * want[size_t(i)] + (1 - d) * (w0[size_t(i)] + t);
+  }
+  EXPECT_EQ(avg.updates(), 4);
+  for (Index i = 0; i < n; ++i) EXPECT_NEAR(avg.values()(i), want[size_t(i)], 1e-12) << i;
+  avg.swap(net);
+  for (Index i = 0; i < n; ++i) {
+    EXPECT_NEAR(net.params()[i], want[size_t(i)], 1e-12);
+    EXPECT_EQ(avg.values()(i), w0[size_t(i)] + 4);
+  }
+  avg.swap(net);
+  for (Index i = 0; i < n; ++i) EXPECT_EQ(net.params()[i], w0[size_t(i)] + 4);
+  EXPECT_THROW(avg.restore(nn::Vec<double>::Zero(n + 1), 1), std::invalid_argument);
+  EXPECT_THROW(nn::WeightAverage<double>(net, 1.0), std::invalid_argument);
+
+  nn::Network<float> big(nn::martinez_architecture({34, 51, 64, 1, 0.5, true}), 1);
+  nn::TrainConfig cfg;
+  cfg.ema_decay = 0.99;
+  nn::Trainer<float> tr(big, std::make_unique<nn::MSELoss<float>>(), cfg);
+  ASSERT_NE(tr.average(), nullptr);
+  const nn::Mat<float> x = test::random_mat(34, 64, 1).cast<float>(), y = test::random_mat(51, 64, 2).cast<float>();
+  tr.step(x, y);
+  size_t allocs = 0;
+  {
+    test::AllocCounter c;
+    for (int i = 0; i < 3; ++i) tr.step(x, y);
+    allocs = c.count();
+  }
+  if (test::AllocCounter::available()) {
+    EXPECT_EQ(allocs, 0u);
+  }
+  EXPECT_EQ(tr.average()->updates(), 4);
+  const Eigen::Map<const nn::Vec<float>> live(big.params(), big.flat_size());
+  EXPECT_GT((tr.average()->values() - live).cwiseAbs().maxCoeff(), 0.f) << "the average lags the live weights";
 }
 
 // Data-parallel execution (per-thread replicas) gives what the single layer tree gives: Eval

@@ -144,6 +144,50 @@ TEST(TrainRun, ResumeGivesTheSameRunAsUninterrupted) {
   EXPECT_EQ(pa, pb) << "a resumed run must equal the uninterrupted one";
 }
 
+// With "ema" the best model holds the averaged weights (what validation saw), last.h5 the live
+// ones plus the average, and a resumed run still equals the uninterrupted one.
+TEST(TrainRun, WeightAverageIsSavedAndResumed) {
+  std::string cfg_text = kSmallRot;
+  cfg_text.insert(cfg_text.rfind('}'), R"(, "ema": 0.99)");
+  test::TempDir a, b;
+  train::TrainOptions full = options(a, test::write_config(a, "c.json", cfg_text));
+  const train::TrainResult rf = train::train_run(full);
+  train::TrainOptions part = options(b, test::write_config(b, "c.json", cfg_text));
+  part.epochs = 2;
+  train::train_run(part);
+  part.epochs = 4;
+  part.resume = true;
+  train::train_run(part);
+  nn::LoadedModelInfo la = nn::read_model_info(full.out + "/last.h5"), lb = nn::read_model_info(part.out + "/last.h5");
+  ASSERT_TRUE(la.arrays.count("ema_params"));
+  EXPECT_EQ(la.arrays.at("ema_params"), lb.arrays.at("ema_params"));
+  auto na = nn::load_model<float>(full.out + "/last.h5"), nb = nn::load_model<float>(part.out + "/last.h5");
+  const Eigen::Map<nn::Vec<float>> pa(na->params(), na->flat_size()), pb(nb->params(), nb->flat_size());
+  EXPECT_EQ(pa, pb);
+  // The best checkpoint is the average, not the live weights: after one epoch (always the best
+  // so far) model.h5 equals last.h5's average.
+  test::TempDir one;
+  train::TrainOptions first = options(one, test::write_config(one, "c.json", cfg_text));
+  first.epochs = 1;
+  const train::TrainResult r1 = train::train_run(first);
+  ASSERT_EQ(r1.best_epoch, 1);
+  auto best = nn::load_model<float>(r1.model_path), live = nn::load_model<float>(first.out + "/last.h5");
+  const Eigen::Map<nn::Vec<float>> pbest(best->params(), best->flat_size()), plive(live->params(), live->flat_size());
+  const nn::Vec<float> average = nn::read_model_info(first.out + "/last.h5").arrays.at("ema_params").col(0).cast<float>();
+  EXPECT_EQ(pbest, average);
+  EXPECT_GT((pbest - plive).cwiseAbs().maxCoeff(), 0.f);
+  EXPECT_TRUE(no_temp_files(full.out));
+  // A checkpoint without the average cannot resume an ema config.
+  test::TempDir c;
+  train::TrainOptions plain = options(c, test::write_config(c, "c.json", kSmallRot));
+  plain.epochs = 1;
+  train::train_run(plain);
+  train::TrainOptions again = options(c, test::write_config(c, "c.json", cfg_text));
+  again.resume = true;
+  again.epochs = 2;
+  EXPECT_NE(error_of([&] { train::train_run(again); }).find("no average"), std::string::npos);
+}
+
 TEST(TrainRun, EarlyStoppingFiresWhenNothingImproves) {
   test::TempDir d;
   std::string cfg = kSmallRot;
