@@ -21,7 +21,7 @@ nn::Mat<float> predict(nn::Network<float>& net, const SampleSet& s, const Normal
   if (s.test_flip && s.task == Task::Lift) {  // the mirrored input's prediction, mirrored back
     Augment flip;
     flip.mirror = true;
-    flip.mirror_p = 2;  // every sample (the rng then only draws a scale factor of 1)
+    flip.mirror_p = 1;  // every sample: uniform() < 1 always (the rng then only draws a scale factor of 1)
     nn::Rng rng(1);
     nn::Mat<float> m = forward(&flip, &rng);
     for (int64_t i = 0; i < N; ++i) mirror_targets(s, m.col(i).data(), nullptr);
